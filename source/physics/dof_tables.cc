@@ -1,6 +1,10 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/grid/grid_tools.h>
+
 #include <grainshear/physics/dof_tables.h>
+
+#include <algorithm>
 
 namespace GrainShear
 {
@@ -14,20 +18,52 @@ namespace GrainShear
     {}
 
     void
-    DofTables::reinit()
+    DofTables::reinit(const WeldPredicate &weld)
     {
       dof_handler.distribute_dofs(fe);
       locally_owned = dof_handler.locally_owned_dofs();
       DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant);
+      ghosts = locally_relevant;
 
       constraints.clear();
       constraints.reinit(locally_relevant);
       // Boundary ids 0 and 1 are x = 0 and x = L (Geometry::BoundaryId).
-      DoFTools::make_periodicity_constraints(dof_handler, 0, 1, 0, constraints);
+      std::vector<GridTools::PeriodicFacePair<DoFHandler<2>::cell_iterator>>
+        pairs;
+      GridTools::collect_periodic_faces(dof_handler, 0, 1, 0, pairs);
+      if (weld)
+        pairs.erase(std::remove_if(pairs.begin(),
+                                   pairs.end(),
+                                   [&](const auto &pair) {
+                                     return !weld(pair.cell[0], pair.cell[1]);
+                                   }),
+                    pairs.end());
+      DoFTools::make_periodicity_constraints<2, 2, double>(pairs, constraints);
       constraints.close();
+      build_tables();
+    }
 
+    void
+    DofTables::add_ghost_indices(
+      const std::vector<types::global_dof_index> &extra)
+    {
+      IndexSet added(dof_handler.n_dofs());
+      for (const auto i : extra)
+        {
+          const auto m = locally_relevant.is_element(i) ? master(i) : i;
+          if (!locally_owned.is_element(m))
+            added.add_index(m);
+        }
+      added.compress();
+      ghosts.add_indices(added);
+      build_tables();
+    }
+
+    void
+    DofTables::build_tables()
+    {
       partitioner = std::make_shared<Utilities::MPI::Partitioner>(
-        locally_owned, locally_relevant, dof_handler.get_communicator());
+        locally_owned, ghosts, dof_handler.get_communicator());
 
       active_cells.clear();
       cell_indices.clear();
@@ -50,6 +86,14 @@ namespace GrainShear
           }
     }
 
+    types::global_dof_index
+    DofTables::master(const types::global_dof_index i) const
+    {
+      if (const auto *entries = constraints.get_constraint_entries(i))
+        return (*entries)[0].first;
+      return i;
+    }
+
     unsigned int
     DofTables::resolved_local_index(const types::global_dof_index i) const
     {
@@ -68,9 +112,9 @@ namespace GrainShear
                       ExcMessage("Chained periodicity constraint on DoF " +
                                  std::to_string(i) + "."));
         }
-      AssertThrow(locally_relevant.is_element(master),
-                  ExcMessage("Periodic master DoF " + std::to_string(master) +
-                             " is not locally relevant on this rank."));
+      AssertThrow(ghosts.is_element(master) || locally_owned.is_element(master),
+                  ExcMessage("DoF " + std::to_string(master) +
+                             " is neither owned nor a ghost on this rank."));
       return partitioner->global_to_local(master);
     }
 

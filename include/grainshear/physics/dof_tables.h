@@ -10,6 +10,7 @@
 #include <deal.II/lac/la_parallel_vector.h>
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -37,10 +38,43 @@ namespace GrainShear
       DofTables(const parallel::distributed::Triangulation<2> &tria,
                 const unsigned int                             n_components);
 
+      /// Decides whether a pair of coarse cells facing each other across
+      /// x = 0 / x = L is welded by periodicity constraints (true) or stays
+      /// two free faces (false: a grain boundary between different grains,
+      /// which the cohesive law joins instead).
+      using WeldPredicate =
+        std::function<bool(const DoFHandler<2>::cell_iterator &,
+                           const DoFHandler<2>::cell_iterator &)>;
+
       /// (Re)distribute DoFs, build constraints, partitioner and cell index
-      /// tables.
+      /// tables. Every periodic face pair is welded unless @p weld says no.
       void
-      reinit();
+      reinit(const WeldPredicate &weld = {});
+
+      /**
+       * Make @p extra (global DoF indices; each must be a periodic master or
+       * unconstrained, see master(), because the constraints are only known
+       * on the locally relevant DoFs) ghosts of this rank in addition to the locally
+       * relevant ones, and rebuild the partitioner and the cell tables. For
+       * couplings that reach beyond the cell neighbourhood (the partner side
+       * of a grain boundary, contact surfaces gathered on every rank). Call
+       * before any vector is initialized; may be called several times.
+       */
+      void
+      add_ghost_indices(const std::vector<types::global_dof_index> &extra);
+
+      /// The periodic master of locally relevant global DoF @p i (@p i itself
+      /// if unconstrained): what another rank must be told to read @p i.
+      types::global_dof_index
+      master(const types::global_dof_index i) const;
+
+      /// Local vector index of global DoF @p i, periodic slaves resolved to
+      /// their masters; @p i (or its master) must be owned or a ghost.
+      unsigned int
+      local_index(const types::global_dof_index i) const
+      {
+        return resolved_local_index(i);
+      }
 
       /// A distributed vector with the ghost layer the cell loops need.
       void
@@ -66,6 +100,8 @@ namespace GrainShear
       AffineConstraints<double>                          constraints;
       IndexSet                                           locally_owned;
       IndexSet                                           locally_relevant;
+      /// The ghost set of the vectors: locally relevant plus the extras.
+      IndexSet                                           ghosts;
       std::shared_ptr<const Utilities::MPI::Partitioner> partitioner;
       /// The locally owned cells, in the order all cell tables use.
       std::vector<typename DoFHandler<2>::active_cell_iterator> active_cells;
@@ -73,6 +109,10 @@ namespace GrainShear
       std::vector<unsigned int> cell_indices;
 
     private:
+      /// Partitioner on the ghost set, and the cell index tables.
+      void
+      build_tables();
+
       /// Local index of the master of a (possibly constrained) global DoF.
       unsigned int
       resolved_local_index(const types::global_dof_index i) const;
