@@ -1,0 +1,232 @@
+#ifndef grainshear_physics_contact_interfaces_h
+#define grainshear_physics_contact_interfaces_h
+
+#include <deal.II/base/tensor.h>
+
+#include <grainshear/physics/contact.h>
+#include <grainshear/physics/dof_tables.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace GrainShear
+{
+  namespace Physics
+  {
+    /**
+     * Solver-side coupling of the contact kernel (ContactKernel, contact.h)
+     * to the distributed mesh: see doc/contact_kernel.md, section "Solver
+     * coupling".
+     *
+     * A contact surface is the set of boundary faces with one boundary id
+     * (Geometry::BoundaryId: target_top = 5, specimen_bottom = 6,
+     * specimen_top = 7, flyer_bottom = 8); an interface is a pair of
+     * surfaces, lower and upper. The surfaces are small (1e3-1e4 nodes), so
+     * the MPI route is redundancy: every rank has every surface DoF as a
+     * ghost, gathers the same kernel input in the same (geometric, hence
+     * rank-independent) order, runs the same kernel and applies the
+     * increments to its local entries (owned and ghost alike, so the ghosts
+     * stay consistent without communication).
+     *
+     * Kernel nodes: vertices of a surface at the same reference point
+     * (modulo the period L) are merged into one kernel node: the periodic
+     * image x = L of x = 0 (same master DoF), and the two (or more) vertices
+     * where a grain boundary meets the surface (grains own their vertices).
+     * The kernel cannot take zero-length segments, and a merged node moves
+     * as the mass-weighted mean of its members: mass Σ m_j, position and
+     * velocity the centre of mass; its Δv is added to every member, which
+     * conserves momentum exactly and leaves the members' relative motion
+     * (a grain boundary opening at the surface) untouched.
+     *
+     * Call order (time loop, after every mesh change):
+     *   dofs.reinit(weld);
+     *   extra = contact.collect(dofs, specs, L);            // collective
+     *   dofs.add_ghost_indices(extra);   // (with the other couplings' extras)
+     *   initialize vectors; assemble_lumped_mass(dofs, rho, mass);
+     *   mass.update_ghost_values();
+     *   contact.reinit(dofs, contact_parameters, mass);
+     * per step (velocity Verlet):
+     *   v = v^n + ½Δt M⁻¹ f^n (owned);  u = u^n + Δt v (owned);
+     *   contact.correct(u, v, Δt);                  // collective (ghosts)
+     *   if (contact.penetration_exceeded(tol)) stop with
+     *     contact.penetration_diagnostic();
+     *   f^{n+1} from u (ghosts already current), v^{n+1} = v + ½Δt M⁻¹ f^{n+1}
+     */
+    class ContactInterfaces
+    {
+    public:
+      /// An interface: a pair of contact surfaces given by boundary ids.
+      struct InterfaceSpec
+      {
+        std::string        name;
+        types::boundary_id lower_surface, upper_surface;
+      };
+
+      /// What measure() returns per interface (same on all ranks).
+      struct InterfaceMeasures
+      {
+        /// Share (0..1) of the reference length of the two surfaces whose
+        /// nodes are in contact (status slave or master), mean of the two.
+        double contact_area_fraction = 0.;
+        /// Nominal normal traction (Pa, compressive > 0): the y force the
+        /// lower body exerts on the upper one, / L.
+        double normal_traction = 0.;
+        /// Nominal shear traction (Pa) on the specimen (material id 1; the
+        /// upper body if neither side is the specimen): the x force the
+        /// other body exerts on it, / L; > 0 drags the specimen towards +x.
+        double shear_traction = 0.;
+        /// |τ| / σ_n, 0 if σ_n <= 0 (no contact).
+        double friction_coefficient = 0.;
+        /// Mean x displacement of the upper surface minus that of the
+        /// lower one (m), length-weighted means over the surface nodes.
+        double sliding = 0.;
+        /// Largest penetration left (m, >= 0) on either surface.
+        double max_penetration = 0.;
+      };
+
+      /**
+       * Phase 1 (collective). From the boundary faces of the locally owned
+       * cells with the surfaces' boundary ids, gather on every rank the
+       * surface vertices (reference positions, periodic masters of their x
+       * and y DoFs), build the ordered node chains, and return the global DoF
+       * indices (periodic masters, sorted, unique) every rank must have as
+       * ghosts: pass them to dofs.add_ghost_indices(). @p period is L (m),
+       * 0 for no periodicity. A surface absent from the mesh (no faces)
+       * leaves its interface inactive (measures all 0).
+       */
+      std::vector<types::global_dof_index>
+      collect(const DofTables                  &dofs,
+              const std::vector<InterfaceSpec> &interfaces,
+              const double                      period);
+
+      /**
+       * Phase 2, after dofs.add_ghost_indices() and after the lumped
+       * @p mass is assembled with its ghosts updated: local indices, node
+       * masses, kernel reinit. Resets work().
+       */
+      void
+      reinit(const DofTables         &dofs,
+             const ContactParameters &parameters,
+             const VectorType        &mass);
+
+      /**
+       * One contact correction (collective: updates the ghosts of @p u and
+       * @p v). On entry the owned entries of @p u = u^n + Δt v^{n+½} and
+       * @p v = v^{n+½} are the contact-free prediction; on return Δv is
+       * added to v and Δt Δv to u on all local entries (owned and ghost), so
+       * both vectors are ghost-consistent. Returns the largest penetration
+       * left (m).
+       */
+      double
+      correct(VectorType &u, VectorType &v, const double dt);
+
+      /// Per interface, from the last correct(); @p u must have current
+      /// ghost values (it has right after correct()).
+      std::vector<InterfaceMeasures>
+      measure(const VectorType &u) const;
+
+      const std::vector<InterfaceSpec> &
+      interfaces() const
+      {
+        return specs;
+      }
+
+      /// Whether the last correct() left a penetration > @p tolerance (m).
+      bool
+      penetration_exceeded(const double tolerance) const;
+
+      /// Where the largest penetration of the last correct() is: interface,
+      /// surface, reference x and y (µm), depth (m), sweeps, convergence.
+      std::string
+      penetration_diagnostic() const;
+
+      /**
+       * Contact state for field output, in the displacement layout of the
+       * DofTables (@p field initialized by dofs.initialize_vector()): at the
+       * surface DoFs, component x holds the status bits of the last
+       * correct() (ContactStatus: 1 slave, 2 master, 4 slipping; 0 no
+       * contact), component y the nodal contact pressure (Pa): normal force
+       * / tributary reference length; 0 elsewhere. Owned and ghost entries
+       * are set. For DataOut: add_data_vector(dofs.dof_handler, field,
+       * {"contact_status", "contact_pressure"}) with two scalar
+       * interpretations, after dofs.distribute_slaves(field).
+       */
+      void
+      status_field(VectorType &field) const;
+
+      /// Work of the contact impulses accumulated since reinit() (J per m
+      /// of thickness): Σ over the corrections and the surface DoFs of
+      /// m ((v + Δv)² − v²) / 2 (< 0 at impact; ~0 in frictionless sliding).
+      double
+      work() const
+      {
+        return accumulated_work;
+      }
+
+      /// The work of the last correct() alone (J/m).
+      double
+      last_work() const
+      {
+        return step_work;
+      }
+
+      /// Number of kernel nodes (all surfaces) and of surface DoF members.
+      unsigned int
+      n_nodes() const
+      {
+        return node_mass.size();
+      }
+
+      /// The last kernel result (per surface, per node: status, forces).
+      const ContactResult &
+      result() const
+      {
+        return kernel_result;
+      }
+
+    private:
+      /// A surface of the kernel: one boundary id.
+      struct Surface
+      {
+        types::boundary_id     boundary_id;
+        types::material_id     body = 0;
+        ContactSurface         kernel; ///< nodes: ids into the node arrays
+        std::vector<double>    tributary_length; ///< per surface node (m)
+        double                 length = 0.; ///< Σ tributary lengths (m)
+        int                    kernel_index = -1; ///< in the kernel list
+      };
+
+      std::vector<InterfaceSpec> specs;
+      /// Per spec: index of its lower and upper surface in @p surfaces, and
+      /// whether both exist.
+      std::vector<std::array<unsigned int, 2>> spec_surfaces;
+      std::vector<bool>                        spec_active;
+      std::vector<Surface>                     surfaces;
+      double                                   period = 0.;
+
+      /// Per kernel node: reference position (x wrapped to [0, L)) and its
+      /// members [member_start[k], member_start[k + 1]).
+      std::vector<Tensor<1, 2>>            node_reference;
+      std::vector<unsigned int>            member_start;
+      /// Per member: global DoFs (x, y; periodic masters), x shift of its
+      /// reference position relative to the node's (0 or ±L).
+      std::vector<types::global_dof_index> member_dof_x, member_dof_y;
+      std::vector<double>                  member_shift;
+      /// Per member after reinit(): local indices and masses.
+      std::vector<unsigned int>            member_local_x, member_local_y;
+      std::vector<double>                  member_mass;
+      /// Per kernel node.
+      std::vector<double>                  node_mass;
+      std::vector<Tensor<1, 2>>            node_position, node_velocity;
+      /// Kernel node of each entry of kernel_result.node_ids is the entry.
+      ContactKernel              kernel;
+      ContactResult              kernel_result;
+      bool                       kernel_active = false;
+      double                     accumulated_work = 0., step_work = 0.;
+      double                     last_dt          = 0.;
+    };
+  } // namespace Physics
+} // namespace GrainShear
+
+#endif
