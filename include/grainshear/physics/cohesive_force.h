@@ -104,6 +104,14 @@ namespace GrainShear
        * nodes; the caller must pass them (with any other extras) to
        * dofs.add_ghost_indices() before reinit(). @p dofs must be reinit()ed
        * and have 2 components. Call again after every mesh change.
+       *
+       * On a whole stack (anvils too), @p grain_of_coarse_cell must cover
+       * every coarse cell, and the cells of one anvil must share one id
+       * different from every grain's: like find_grain_boundary_face_pairs(),
+       * collect() treats every x = 0/L face pair between different ids as a
+       * grain boundary. Needs isotropic refinement (quads: the boundary face
+       * f of a child lies in face f of its parent) and the boundary ids of
+       * the polycrystal mesh (grain_boundary_id, BoundaryId::left/right).
        */
       std::vector<types::global_dof_index>
       collect(const DofTables                 &dofs,
@@ -141,7 +149,8 @@ namespace GrainShear
 
       /**
        * Add the cohesive nodal forces for displacement @p u (ghosted, local
-       * storage, ghosts including the extras of collect()) into @p f (local
+       * storage, ghosts including the extras of collect(): initialize every
+       * vector from @p dofs after add_ghost_indices()) into @p f (local
        * storage, ghosts included; the caller compresses with
        * VectorOperation::add). Trial histories from the old state are written
        * into the new one; commit_state() accepts them. Allocation free.
