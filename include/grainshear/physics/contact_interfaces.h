@@ -155,9 +155,16 @@ namespace GrainShear
       void
       status_field(VectorType &field) const;
 
-      /// Work of the contact impulses accumulated since reinit() (J per m
-      /// of thickness): Σ over the corrections and the surface DoFs of
-      /// m ((v + Δv)² − v²) / 2 (< 0 at impact; ~0 in frictionless sliding).
+      /**
+       * Work of the contact forces accumulated since reinit() (J per m of
+       * thickness): Σ over the corrections and the surface DoFs of
+       * m Δv · (v + Δv), the impulse m Δv times the corrected velocity,
+       * i.e. the force m Δv / Δt times the displacement increment
+       * Δt (v + Δv) it acts along in the step. Zero where the two sides
+       * move together (frictionless matching contact, persistent or at
+       * impact); −(friction dissipation) when sliding with μ > 0. This is
+       * the term for the solver's energy balance.
+       */
       double
       work() const
       {
@@ -169,6 +176,22 @@ namespace GrainShear
       last_work() const
       {
         return step_work;
+      }
+
+      /**
+       * Jump of the half-step kinetic energy at the corrections, accumulated:
+       * Σ m ((v + Δv)² − v²) / 2 = work() − Σ m |Δv|² / 2. At a first impact
+       * its difference to work() is the plastic-impact loss, but in
+       * persistent contact it also collects the relative velocity the two
+       * half kicks of the bulk forces give the two sides every step (O(Δt)
+       * per unit time): it is NOT the loss of the full-step energy balance
+       * (test contact_interfaces_impact: −0.36 E0 here, while the full-step
+       * energy changes by −0.006 E0). For diagnostics only.
+       */
+      double
+      kinetic_energy_jump() const
+      {
+        return accumulated_jump;
       }
 
       /// Number of kernel nodes (all surfaces) and of surface DoF members.
@@ -209,10 +232,9 @@ namespace GrainShear
       /// members [member_start[k], member_start[k + 1]).
       std::vector<Tensor<1, 2>>            node_reference;
       std::vector<unsigned int>            member_start;
-      /// Per member: global DoFs (x, y; periodic masters), x shift of its
-      /// reference position relative to the node's (0 or ±L).
+      /// Per member: global DoFs (x, y; periodic masters). Members share
+      /// the node's reference position (a member at x = L is wrapped to 0).
       std::vector<types::global_dof_index> member_dof_x, member_dof_y;
-      std::vector<double>                  member_shift;
       /// Per member after reinit(): local indices and masses.
       std::vector<unsigned int>            member_local_x, member_local_y;
       std::vector<double>                  member_mass;
@@ -224,7 +246,7 @@ namespace GrainShear
       ContactResult              kernel_result;
       bool                       kernel_active = false;
       double                     accumulated_work = 0., step_work = 0.;
-      double                     last_dt          = 0.;
+      double                     accumulated_jump = 0., step_jump = 0.;
     };
   } // namespace Physics
 } // namespace GrainShear

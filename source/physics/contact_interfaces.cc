@@ -1,0 +1,643 @@
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/geometry_info.h>
+#include <deal.II/base/mpi.h>
+
+#include <grainshear/physics/contact_interfaces.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+namespace GrainShear
+{
+  namespace Physics
+  {
+    namespace
+    {
+      /// One boundary face of a contact surface, as gathered from all ranks.
+      struct FaceRecord
+      {
+        unsigned int            surface; ///< index into the surface list
+        types::material_id      body;
+        Point<2>                center; ///< of the cell (reference)
+        Point<2>                vertex[2];
+        types::global_dof_index dof_x[2], dof_y[2]; ///< periodic masters
+      };
+
+      constexpr unsigned int record_size = 12;
+
+      /// x taken into [−tol, L − tol) (so x = L and x = 0 coincide).
+      double
+      wrap(double x, const double L, const double tol)
+      {
+        if (L <= 0.)
+          return x;
+        x -= L * std::floor(x / L);
+        if (x >= L - tol)
+          x -= L;
+        return x;
+      }
+
+      double
+      minimum_image(double dx, const double L)
+      {
+        if (L > 0.)
+          dx -= L * std::round(dx / L);
+        return dx;
+      }
+
+      bool
+      less_point(const Point<2> &a, const Point<2> &b)
+      {
+        return a[0] < b[0] || (a[0] == b[0] && a[1] < b[1]);
+      }
+    } // namespace
+
+    std::vector<types::global_dof_index>
+    ContactInterfaces::collect(const DofTables                  &dofs,
+                               const std::vector<InterfaceSpec> &interfaces,
+                               const double                      L)
+    {
+      AssertThrow(L >= 0., ExcMessage("ContactInterfaces: period < 0."));
+      specs  = interfaces;
+      period = L;
+      surfaces.clear();
+      spec_surfaces.clear();
+      spec_active.clear();
+      node_reference.clear();
+      member_start.assign(1, 0);
+      member_dof_x.clear();
+      member_dof_y.clear();
+      kernel_active = false;
+
+      // The distinct surfaces, in order of first appearance.
+      std::map<types::boundary_id, unsigned int> surface_of_id;
+      for (const auto &spec : specs)
+        {
+          AssertThrow(spec.lower_surface != spec.upper_surface,
+                      ExcMessage("ContactInterfaces: interface '" + spec.name +
+                                 "' names the same surface twice."));
+          std::array<unsigned int, 2> pair{};
+          unsigned int                side = 0;
+          for (const auto id : {spec.lower_surface, spec.upper_surface})
+            {
+              const auto it = surface_of_id.find(id);
+              if (it == surface_of_id.end())
+                {
+                  surface_of_id[id] = surfaces.size();
+                  Surface s;
+                  s.boundary_id = id;
+                  surfaces.push_back(s);
+                }
+              pair[side++] = surface_of_id[id];
+            }
+          spec_surfaces.push_back(pair);
+        }
+
+      // Local face records, flattened into doubles (DoF indices < 2^53).
+      std::vector<double> local;
+      for (const auto &cell : dofs.dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              {
+                const auto it = surface_of_id.find(cell->face(f)->boundary_id());
+                if (it == surface_of_id.end())
+                  continue;
+                const Point<2> c = cell->center();
+                local.insert(local.end(),
+                             {double(it->second),
+                              double(cell->material_id()),
+                              c[0],
+                              c[1]});
+                for (unsigned int v = 0; v < 2; ++v)
+                  {
+                    const unsigned int cv =
+                      GeometryInfo<2>::face_to_cell_vertices(f, v);
+                    const Point<2> X = cell->vertex(cv);
+                    local.insert(
+                      local.end(),
+                      {X[0],
+                       X[1],
+                       double(dofs.master(cell->vertex_dof_index(cv, 0))),
+                       double(dofs.master(cell->vertex_dof_index(cv, 1)))});
+                  }
+              }
+      const auto gathered = Utilities::MPI::all_gather(
+        dofs.dof_handler.get_communicator(), local);
+
+      std::vector<std::vector<FaceRecord>> faces(surfaces.size());
+      for (const auto &chunk : gathered)
+        for (std::size_t r = 0; r + record_size <= chunk.size();
+             r += record_size)
+          {
+            const double *d = chunk.data() + r;
+            FaceRecord    f;
+            f.surface = static_cast<unsigned int>(d[0]);
+            f.body    = static_cast<types::material_id>(d[1]);
+            f.center  = Point<2>(d[2], d[3]);
+            for (unsigned int v = 0; v < 2; ++v)
+              {
+                f.vertex[v] = Point<2>(d[4 + 4 * v], d[5 + 4 * v]);
+                f.dof_x[v]  = static_cast<types::global_dof_index>(d[6 + 4 * v]);
+                f.dof_y[v]  = static_cast<types::global_dof_index>(d[7 + 4 * v]);
+              }
+            faces[f.surface].push_back(f);
+          }
+
+      std::map<types::global_dof_index, unsigned int> surface_of_dof;
+      for (unsigned int i = 0; i < surfaces.size(); ++i)
+        {
+          auto &F = faces[i];
+          auto &S = surfaces[i];
+          S.kernel.nodes.clear();
+          S.tributary_length.clear();
+          S.length = 0.;
+          if (F.empty())
+            continue;
+          // A rank-independent order: by cell centre, then face midpoint.
+          std::sort(F.begin(), F.end(), [](const FaceRecord &a, const FaceRecord &b) {
+            if (a.center != b.center)
+              return less_point(a.center, b.center);
+            return less_point(a.vertex[0] + a.vertex[1],
+                              b.vertex[0] + b.vertex[1]);
+          });
+          S.body = F.front().body;
+
+          double shortest = std::numeric_limits<double>::max();
+          for (const auto &f : F)
+            {
+              Tensor<1, 2> d = f.vertex[1] - f.vertex[0];
+              d[0]           = minimum_image(d[0], L);
+              shortest       = std::min(shortest, d.norm());
+            }
+          AssertThrow(shortest > 0.,
+                      ExcMessage("ContactInterfaces: a face of zero length."));
+          const double tol = 1e-6 * shortest;
+
+          // Distinct vertices (by master DoF), with a wrapped reference
+          // position and a rank-independent key (smallest cell centre).
+          struct Vertex
+          {
+            Point<2>                X, key;
+            types::global_dof_index dof_x, dof_y;
+          };
+          std::map<types::global_dof_index, Vertex> by_dof;
+          for (const auto &f : F)
+            for (unsigned int v = 0; v < 2; ++v)
+              {
+                const Point<2> X(wrap(f.vertex[v][0], L, tol), f.vertex[v][1]);
+                const auto     it = by_dof.find(f.dof_x[v]);
+                if (it == by_dof.end())
+                  by_dof[f.dof_x[v]] = {X, f.center, f.dof_x[v], f.dof_y[v]};
+                else
+                  {
+                    AssertThrow(it->second.dof_y == f.dof_y[v] &&
+                                  std::abs(minimum_image(it->second.X[0] - X[0], L)) < tol &&
+                                  std::abs(it->second.X[1] - X[1]) < tol,
+                                ExcMessage("ContactInterfaces: inconsistent "
+                                           "vertex DoFs on a surface."));
+                    if (less_point(f.center, it->second.key))
+                      it->second.key = f.center;
+                  }
+              }
+          std::vector<Vertex> vertices;
+          for (const auto &p : by_dof)
+            vertices.push_back(p.second);
+          std::sort(vertices.begin(), vertices.end(), [](const Vertex &a, const Vertex &b) {
+            if (a.X != b.X)
+              return less_point(a.X, b.X);
+            return less_point(a.key, b.key);
+          });
+
+          // Coincident vertices (grain boundaries meeting the surface,
+          // unwelded x = 0 / L pairs) form one node: union by a sweep in x.
+          const unsigned int        n_v = vertices.size();
+          std::vector<unsigned int> root(n_v);
+          std::iota(root.begin(), root.end(), 0u);
+          const auto find = [&root](unsigned int a) {
+            while (root[a] != a)
+              a = root[a] = root[root[a]];
+            return a;
+          };
+          for (unsigned int a = 0; a < n_v; ++a)
+            for (unsigned int b = a + 1;
+                 b < n_v && vertices[b].X[0] - vertices[a].X[0] < tol;
+                 ++b)
+              if (std::abs(vertices[b].X[1] - vertices[a].X[1]) < tol)
+                {
+                  const unsigned int ra = find(a), rb = find(b);
+                  if (ra != rb)
+                    root[std::max(ra, rb)] = std::min(ra, rb);
+                }
+          // Groups numbered by their first vertex in the sorted order.
+          std::vector<int>                       group_of_root(n_v, -1);
+          std::vector<unsigned int>              group_of(n_v);
+          std::vector<std::vector<unsigned int>> group_members;
+          for (unsigned int a = 0; a < n_v; ++a)
+            {
+              const unsigned int r = find(a);
+              if (group_of_root[r] < 0)
+                {
+                  group_of_root[r] = group_members.size();
+                  group_members.emplace_back();
+                }
+              group_of[a] = group_of_root[r];
+              group_members[group_of[a]].push_back(a);
+            }
+          std::map<types::global_dof_index, unsigned int> vertex_of_dof;
+          for (unsigned int a = 0; a < n_v; ++a)
+            vertex_of_dof[vertices[a].dof_x] = a;
+
+          // Graph of groups linked by faces.
+          const unsigned int                     n_g = group_members.size();
+          std::vector<std::vector<unsigned int>> next(n_g);
+          std::vector<std::vector<unsigned int>> face_of(n_g);
+          for (unsigned int e = 0; e < F.size(); ++e)
+            {
+              const unsigned int ga = group_of[vertex_of_dof[F[e].dof_x[0]]];
+              const unsigned int gb = group_of[vertex_of_dof[F[e].dof_x[1]]];
+              AssertThrow(ga != gb,
+                          ExcMessage("ContactInterfaces: a face whose ends "
+                                     "coincide."));
+              next[ga].push_back(gb);
+              next[gb].push_back(ga);
+              face_of[ga].push_back(e);
+              face_of[gb].push_back(e);
+            }
+          unsigned int n_ends = 0, start = 0;
+          for (unsigned int g = 0; g < n_g; ++g)
+            {
+              AssertThrow(next[g].size() == 1 || next[g].size() == 2,
+                          ExcMessage(
+                            "ContactInterfaces: surface " +
+                            std::to_string(S.boundary_id) +
+                            " branches: a node with " +
+                            std::to_string(next[g].size()) + " faces."));
+              if (next[g].size() == 1)
+                {
+                  if (n_ends == 0)
+                    start = g;
+                  ++n_ends;
+                }
+            }
+          AssertThrow(n_ends == 0 || n_ends == 2,
+                      ExcMessage("ContactInterfaces: surface " +
+                                 std::to_string(S.boundary_id) +
+                                 " is not one chain."));
+          S.kernel.periodic = (n_ends == 0);
+          AssertThrow(!S.kernel.periodic || L > 0.,
+                      ExcMessage("ContactInterfaces: surface " +
+                                 std::to_string(S.boundary_id) +
+                                 " is closed but there is no period."));
+          const auto X_of = [&](const unsigned int g) {
+            return vertices[group_members[g][0]].X;
+          };
+          // Walk: periodic from the group of smallest (x, y) towards +x.
+          std::vector<unsigned int> chain{start};
+          std::vector<unsigned int> chain_faces;
+          {
+            unsigned int g = start, k = 0;
+            if (S.kernel.periodic)
+              {
+                const double d0 = minimum_image(X_of(next[g][0])[0] - X_of(g)[0], L);
+                const double d1 = minimum_image(X_of(next[g][1])[0] - X_of(g)[0], L);
+                k               = d1 > d0 ? 1 : 0;
+              }
+            while (true)
+              {
+                const unsigned int h = next[g][k];
+                const unsigned int e = face_of[g][k];
+                if (S.kernel.periodic && h == start)
+                  {
+                    chain_faces.push_back(e);
+                    break;
+                  }
+                chain.push_back(h);
+                chain_faces.push_back(e);
+                AssertThrow(chain.size() <= n_g,
+                            ExcMessage("ContactInterfaces: surface " +
+                                       std::to_string(S.boundary_id) +
+                                       " is not one chain."));
+                g = h;
+                if (next[g].size() == 1)
+                  break;
+                k = face_of[g][0] == e ? 1 : 0;
+              }
+          }
+          AssertThrow(chain.size() == n_g,
+                      ExcMessage("ContactInterfaces: surface " +
+                                 std::to_string(S.boundary_id) +
+                                 " has several pieces."));
+          // Outward side: the body (cell centre) lies left or right of the
+          // direction of travel; all faces must agree.
+          unsigned int n_left = 0, n_right = 0;
+          double       span   = 0.;
+          for (unsigned int s = 0; s < chain_faces.size(); ++s)
+            {
+              const Point<2> a = X_of(chain[s]);
+              const Point<2> b = X_of(chain[(s + 1) % chain.size()]);
+              Tensor<1, 2>   d = b - a;
+              d[0]             = minimum_image(d[0], L);
+              span += d[0];
+              const auto  &f = F[chain_faces[s]];
+              Tensor<1, 2> r = f.center - a;
+              r[0]           = minimum_image(r[0], L);
+              const double z = d[0] * r[1] - d[1] * r[0];
+              (z > 0. ? n_left : n_right) += 1;
+            }
+          AssertThrow(n_left == 0 || n_right == 0,
+                      ExcMessage("ContactInterfaces: surface " +
+                                 std::to_string(S.boundary_id) +
+                                 " has its body on both sides."));
+          AssertThrow(!S.kernel.periodic || std::abs(std::abs(span) - L) < 1e-6 * L,
+                      ExcMessage("ContactInterfaces: closed surface " +
+                                 std::to_string(S.boundary_id) +
+                                 " does not span the period once."));
+          // Body on the left of the travel direction: outward normal right.
+          S.kernel.outward = n_left > 0 ? ContactSurface::Outward::right :
+                                          ContactSurface::Outward::left;
+
+          // Kernel nodes of this surface.
+          const unsigned int n_nodes = chain.size();
+          for (unsigned int k = 0; k < n_nodes; ++k)
+            {
+              const unsigned int g = chain[k];
+              S.kernel.nodes.push_back(node_reference.size());
+              node_reference.push_back(X_of(g));
+              for (const unsigned int a : group_members[g])
+                {
+                  AssertThrow(surface_of_dof.emplace(vertices[a].dof_x, i).second,
+                              ExcMessage("ContactInterfaces: a vertex on two "
+                                         "contact surfaces."));
+                  member_dof_x.push_back(vertices[a].dof_x);
+                  member_dof_y.push_back(vertices[a].dof_y);
+                }
+              member_start.push_back(member_dof_x.size());
+            }
+          // Tributary reference lengths.
+          S.tributary_length.assign(n_nodes, 0.);
+          for (unsigned int s = 0; s < chain_faces.size(); ++s)
+            {
+              Tensor<1, 2> d =
+                X_of(chain[(s + 1) % n_nodes]) - X_of(chain[s]);
+              d[0]               = minimum_image(d[0], L);
+              const double  half = 0.5 * d.norm();
+              S.tributary_length[s] += half;
+              S.tributary_length[(s + 1) % n_nodes] += half;
+              S.length += 2. * half;
+            }
+        }
+
+      for (unsigned int j = 0; j < specs.size(); ++j)
+        spec_active.push_back(!surfaces[spec_surfaces[j][0]].kernel.nodes.empty() &&
+                              !surfaces[spec_surfaces[j][1]].kernel.nodes.empty());
+
+      std::vector<types::global_dof_index> extra(member_dof_x);
+      extra.insert(extra.end(), member_dof_y.begin(), member_dof_y.end());
+      std::sort(extra.begin(), extra.end());
+      extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
+      return extra;
+    }
+
+    void
+    ContactInterfaces::reinit(const DofTables         &dofs,
+                              const ContactParameters &parameters,
+                              const VectorType        &mass)
+    {
+      AssertThrow(mass.has_ghost_elements() ||
+                    mass.get_partitioner()->n_ghost_indices() == 0,
+                  ExcMessage("ContactInterfaces::reinit: update the ghost "
+                             "values of the lumped mass first."));
+      const unsigned int n_members = member_dof_x.size();
+      member_local_x.resize(n_members);
+      member_local_y.resize(n_members);
+      member_mass.resize(n_members);
+      for (unsigned int j = 0; j < n_members; ++j)
+        {
+          member_local_x[j] = dofs.local_index(member_dof_x[j]);
+          member_local_y[j] = dofs.local_index(member_dof_y[j]);
+          member_mass[j]    = mass.local_element(member_local_x[j]);
+        }
+      const unsigned int n = node_reference.size();
+      node_mass.assign(n, 0.);
+      node_position.assign(n, Tensor<1, 2>());
+      node_velocity.assign(n, Tensor<1, 2>());
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+            node_mass[k] += member_mass[j];
+          AssertThrow(node_mass[k] > 0.,
+                      ExcMessage("ContactInterfaces: a surface node without "
+                                 "mass (assemble the lumped mass and update "
+                                 "its ghosts before reinit())."));
+        }
+
+      std::vector<ContactSurface> kernel_surfaces;
+      for (auto &s : surfaces)
+        s.kernel_index = -1;
+      std::vector<ContactPair> pairs;
+      for (unsigned int j = 0; j < specs.size(); ++j)
+        if (spec_active[j])
+          {
+            std::array<unsigned int, 2> k{};
+            for (unsigned int side = 0; side < 2; ++side)
+              {
+                Surface &s = surfaces[spec_surfaces[j][side]];
+                if (s.kernel_index < 0)
+                  {
+                    s.kernel_index = kernel_surfaces.size();
+                    kernel_surfaces.push_back(s.kernel);
+                  }
+                k[side] = s.kernel_index;
+              }
+            pairs.push_back({k[0], k[1]});
+          }
+      kernel_active = !pairs.empty();
+      kernel_result = ContactResult();
+      if (kernel_active)
+        kernel.reinit(parameters, kernel_surfaces, pairs, period, kernel_result);
+      accumulated_work = 0.;
+      step_work        = 0.;
+      accumulated_jump = 0.;
+      step_jump        = 0.;
+    }
+
+    double
+    ContactInterfaces::correct(VectorType &u, VectorType &v, const double dt)
+    {
+      step_work = 0.;
+      step_jump = 0.;
+      u.update_ghost_values();
+      v.update_ghost_values();
+      if (!kernel_active)
+        return 0.;
+      const unsigned int n = node_reference.size();
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          Tensor<1, 2> mu, mv;
+          for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+            {
+              const double m = member_mass[j];
+              mu[0] += m * u.local_element(member_local_x[j]);
+              mu[1] += m * u.local_element(member_local_y[j]);
+              mv[0] += m * v.local_element(member_local_x[j]);
+              mv[1] += m * v.local_element(member_local_y[j]);
+            }
+          node_position[k] = node_reference[k] + mu / node_mass[k];
+          node_velocity[k] = mv / node_mass[k];
+        }
+      kernel.correct({make_array_view(node_position),
+                      make_array_view(node_velocity),
+                      make_array_view(node_mass),
+                      dt},
+                     kernel_result);
+
+      // Every rank applies the same increments to all its local entries
+      // (owned and ghost): the ghosts stay equal to their owners' values.
+      const auto &ids = kernel_result.node_ids;
+      for (unsigned int l = 0; l < ids.size(); ++l)
+        {
+          const Tensor<1, 2> &dv = kernel_result.velocity_increment[l];
+          if (dv[0] == 0. && dv[1] == 0.)
+            continue;
+          const unsigned int k = ids[l];
+          for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+            {
+              double &vx = v.local_element(member_local_x[j]);
+              double &vy = v.local_element(member_local_y[j]);
+              const double mdv2 = member_mass[j] * dv.norm_square();
+              step_jump += member_mass[j] * (vx * dv[0] + vy * dv[1]) + 0.5 * mdv2;
+              vx += dv[0];
+              vy += dv[1];
+              step_work += member_mass[j] * (vx * dv[0] + vy * dv[1]);
+              u.local_element(member_local_x[j]) += dt * dv[0];
+              u.local_element(member_local_y[j]) += dt * dv[1];
+            }
+        }
+      accumulated_work += step_work;
+      accumulated_jump += step_jump;
+      return kernel_result.max_penetration;
+    }
+
+    std::vector<ContactInterfaces::InterfaceMeasures>
+    ContactInterfaces::measure(const VectorType &u) const
+    {
+      std::vector<InterfaceMeasures> out(specs.size());
+      if (!kernel_active || kernel_result.surfaces.empty())
+        return out;
+      // Length-weighted mean x displacement of a surface.
+      const auto mean_ux = [&](const Surface &s) {
+        double sum = 0.;
+        for (unsigned int p = 0; p < s.kernel.nodes.size(); ++p)
+          {
+            const unsigned int k  = s.kernel.nodes[p];
+            double             mu = 0.;
+            for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+              mu += member_mass[j] * u.local_element(member_local_x[j]);
+            sum += s.tributary_length[p] * mu / node_mass[k];
+          }
+        return sum / s.length;
+      };
+      for (unsigned int j = 0; j < specs.size(); ++j)
+        {
+          if (!spec_active[j])
+            continue;
+          auto                 &m = out[j];
+          Tensor<1, 2>          force[2];
+          const Surface        *side[2];
+          for (unsigned int t = 0; t < 2; ++t)
+            {
+              const Surface &s = surfaces[spec_surfaces[j][t]];
+              side[t]          = &s;
+              const auto &nodes = kernel_result.surfaces[s.kernel_index];
+              double      in_contact = 0.;
+              for (unsigned int p = 0; p < nodes.size(); ++p)
+                {
+                  force[t] += nodes[p].force;
+                  if (nodes[p].status & (ContactStatus::slave | ContactStatus::master))
+                    in_contact += s.tributary_length[p];
+                  if (nodes[p].gap < 0.)
+                    m.max_penetration = std::max(m.max_penetration, -nodes[p].gap);
+                }
+              m.contact_area_fraction += 0.5 * in_contact / s.length;
+            }
+          const double width = period > 0. ? period : side[0]->length;
+          // The two sides' totals are opposite to round-off (Σ m Δv = 0):
+          // take the mean of both readings.
+          m.normal_traction = 0.5 * (force[1][1] - force[0][1]) / width;
+          const unsigned int spec_side =
+            side[0]->body == 1 && side[1]->body != 1 ? 0 : 1;
+          m.shear_traction =
+            0.5 * (force[spec_side][0] - force[1 - spec_side][0]) / width;
+          m.friction_coefficient = m.normal_traction > 0. ?
+                                     std::abs(m.shear_traction) / m.normal_traction :
+                                     0.;
+          m.sliding = mean_ux(*side[1]) - mean_ux(*side[0]);
+        }
+      return out;
+    }
+
+    bool
+    ContactInterfaces::penetration_exceeded(const double tolerance) const
+    {
+      return kernel_active && kernel_result.max_penetration > tolerance;
+    }
+
+    std::string
+    ContactInterfaces::penetration_diagnostic() const
+    {
+      std::ostringstream s;
+      if (!kernel_active)
+        return "no active contact interface";
+      const unsigned int ks = kernel_result.max_penetration_surface;
+      const unsigned int kn = kernel_result.max_penetration_node;
+      const Surface     *surface = nullptr;
+      for (const auto &t : surfaces)
+        if (t.kernel_index == int(ks))
+          surface = &t;
+      std::string name;
+      for (unsigned int j = 0; j < specs.size(); ++j)
+        if (spec_active[j] &&
+            (surfaces[spec_surfaces[j][0]].kernel_index == int(ks) ||
+             surfaces[spec_surfaces[j][1]].kernel_index == int(ks)))
+          name += (name.empty() ? "" : ", ") + specs[j].name;
+      const unsigned int k = surface->kernel.nodes[kn];
+      s << "contact penetration " << kernel_result.max_penetration
+        << " m on interface '" << name << "', surface (boundary id) "
+        << int(surface->boundary_id) << ", node at reference x = "
+        << node_reference[k][0] * 1e6 << " um, y = " << node_reference[k][1] * 1e6
+        << " um (current x = " << node_position[k][0] * 1e6 << " um), after "
+        << kernel_result.n_sweeps << " sweep(s)"
+        << (kernel_result.converged ? "" : ", not converged");
+      return s.str();
+    }
+
+    void
+    ContactInterfaces::status_field(VectorType &field) const
+    {
+      field = 0.;
+      if (!kernel_active)
+        return;
+      for (const auto &s : surfaces)
+        {
+          if (s.kernel_index < 0)
+            continue;
+          const auto &nodes = kernel_result.surfaces[s.kernel_index];
+          for (unsigned int p = 0; p < nodes.size(); ++p)
+            {
+              const unsigned int k = s.kernel.nodes[p];
+              for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+                {
+                  field.local_element(member_local_x[j]) = nodes[p].status;
+                  field.local_element(member_local_y[j]) =
+                    nodes[p].normal_force / s.tributary_length[p];
+                }
+            }
+        }
+    }
+  } // namespace Physics
+} // namespace GrainShear
