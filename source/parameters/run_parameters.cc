@@ -13,12 +13,43 @@ namespace GrainShear
     RunParameters::declare(ParameterHandler &prm)
     {
       stack.declare(prm);
+      polycrystal.declare(prm);
+      for (unsigned int s = 0; s < roughness.size(); ++s)
+        roughness[s].declare(prm,
+                             std::string("Geometry/Roughness/") +
+                               Geometry::surface_name(s));
       steel.declare(prm);
       ceramic.declare(prm);
       loading.declare(prm);
       heat.declare(prm);
       time_stepping.declare(prm);
       output.declare(prm);
+      contact.declare(prm);
+      prm.enter_subsection("Materials");
+      prm.enter_subsection("Grain boundaries");
+      Materials::CohesiveTriangular::Parameters::declare_parameters(prm);
+      Materials::FacetStrengthSampler::Parameters::declare_parameters(prm);
+      prm.leave_subsection();
+      prm.leave_subsection();
+    }
+
+    void
+    RunParameters::parse_remaining(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Materials");
+      prm.enter_subsection("Grain boundaries");
+      cohesive.parse_parameters(prm);
+      facet_strength.parse_parameters(prm);
+      prm.leave_subsection();
+      prm.leave_subsection();
+      // The laws check their own constants.
+      const Materials::CohesiveTriangular law(cohesive);
+      (void)law;
+      stack.check();
+      if (stack.specimen_mesh == "polycrystal")
+        polycrystal.check();
+      for (const auto &r : roughness)
+        r.check();
     }
 
     namespace
@@ -41,12 +72,14 @@ namespace GrainShear
 
       template <typename Parse>
       void
-      parse_and_check(const Parse &parse, RunParameters &run)
+      parse_and_check(const Parse      &parse,
+                      ParameterHandler &prm,
+                      RunParameters    &run)
       {
         try
           {
             parse();
-            run.stack.check();
+            run.parse_remaining(prm);
           }
         catch (const ExceptionBase &e)
           {
@@ -67,7 +100,7 @@ namespace GrainShear
                            ">.");
       }
       run.declare(prm);
-      parse_and_check([&]() { prm.parse_input(filename); }, run);
+      parse_and_check([&]() { prm.parse_input(filename); }, prm, run);
     }
 
     void
@@ -76,7 +109,7 @@ namespace GrainShear
                           RunParameters     &run)
     {
       run.declare(prm);
-      parse_and_check([&]() { prm.parse_input_from_string(text); }, run);
+      parse_and_check([&]() { prm.parse_input_from_string(text); }, prm, run);
     }
   } // namespace Parameters
 } // namespace GrainShear

@@ -46,12 +46,26 @@ namespace GrainShear
         std::filesystem::create_directories(run_parameters.output.directory);
       MPI_Barrier(comm);
 
-      Geometry::make_stack_mesh(triangulation, stack);
-      dofs.reinit();
-      temperature_dofs.reinit();
+      const Geometry::StackMesh mesh =
+        Geometry::make_stack_mesh(triangulation,
+                                  stack,
+                                  run_parameters.polycrystal,
+                                  run_parameters.roughness);
+      mesh_report = mesh.report;
+      // In a polycrystal only cells of the same grain (or of the same steel
+      // body) are welded across x = 0/L; different grains meet there at a
+      // grain boundary. A structured specimen is welded everywhere.
+      const auto &grain_of_coarse = mesh.grain_of_coarse_cell;
+      const bool  polycrystal = stack.specimen_mesh == "polycrystal";
+      const auto  weld = [&](const DoFHandler<2>::cell_iterator &a,
+                            const DoFHandler<2>::cell_iterator &b) {
+        return !polycrystal ||
+               grain_of_coarse[a->index()] == grain_of_coarse[b->index()];
+      };
+      dofs.reinit(weld);
+      temperature_dofs.reinit(weld);
 
-      // Laws and densities per owned cell. A specimen grain is a coarse cell
-      // here (the random-grain microstructure replaces this).
+      // Laws and densities per owned cell.
       const unsigned int n_owned = dofs.active_cells.size();
       grain_of_cell.assign(n_owned, numbers::invalid_unsigned_int);
       law_of_cell.resize(n_owned);
@@ -61,7 +75,12 @@ namespace GrainShear
           const auto &cell    = dofs.active_cells[c];
           const bool specimen = cell->material_id() == Geometry::Body::specimen;
           if (specimen)
-            grain_of_cell[c] = cell->id().get_coarse_cell_id();
+            {
+              DoFHandler<2>::cell_iterator coarse = cell;
+              while (coarse->level() > 0)
+                coarse = coarse->parent();
+              grain_of_cell[c] = grain_of_coarse[coarse->index()];
+            }
           law_of_cell[c] = laws.law_index(specimen, grain_of_cell[c]);
           density[c]     = laws.law(law_of_cell[c]).density();
         }
@@ -119,19 +138,20 @@ namespace GrainShear
           if (dofs.index(c, a, 1) < component_of_dof.size())
             component_of_dof[dofs.index(c, a, 1)] = 1;
 
-      // Specimen cells touching the target (y = H1): the interface traction
-      // is the force they exert on the interface nodes.
-      const double H1 = 1e-6 * stack.anvil_height_um;
+      // Specimen cells on a bonded target interface: the interface traction
+      // is the force they exert on the shared nodes.
       interface_cells.clear();
       interface_nodes.clear();
       for (unsigned int c = 0; c < n_owned; ++c)
         if (dofs.active_cells[c]->material_id() == Geometry::Body::specimen)
           {
+            const auto   &cell = dofs.active_cells[c];
             unsigned char mask = 0;
-            for (unsigned int a = 0; a < 4; ++a)
-              if (std::abs(dofs.active_cells[c]->vertex(a)[1] - H1) <
-                  1e-6 * dofs.active_cells[c]->diameter())
-                mask |= (1u << a);
+            for (const unsigned int f : cell->face_indices())
+              if (!cell->at_boundary(f) &&
+                  cell->neighbor(f)->material_id() == Geometry::Body::target)
+                for (const unsigned int v : {0u, 1u})
+                  mask |= (1u << GeometryInfo<2>::face_to_cell_vertices(f, v));
             if (mask)
               {
                 interface_cells.push_back(c);
@@ -202,6 +222,8 @@ namespace GrainShear
       const Output::HistoryRow first = measure();
       initial_energy = first.kinetic_energy + first.stored_energy;
 
+      for (const auto &line : mesh_report)
+        pcout << line << "\n";
       pcout << "Mesh: " << triangulation.n_global_active_cells() << " cells, "
             << dofs.dof_handler.n_dofs() << " displacement DoFs, "
             << Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s)\n"

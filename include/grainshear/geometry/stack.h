@@ -6,12 +6,17 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/grid_tools.h>
 
+#include <array>
+#include <string>
 #include <vector>
 
 namespace GrainShear
 {
   namespace Geometry
   {
+    struct PolycrystalParameters;
+    struct RoughnessParameters;
+
     /// Which body a cell belongs to; stored as the cell's material_id.
     enum Body : dealii::types::material_id
     {
@@ -24,14 +29,33 @@ namespace GrainShear
     const char *
     body_name(const dealii::types::material_id body);
 
-    /// Boundary ids of the stack (colorized hyper-rectangle numbering).
+    /// Boundary ids of the stack. 4 is the grain-boundary id of
+    /// polycrystal.h; 5-8 are the contact surfaces, present when the
+    /// interface they belong to is a contact interface.
     enum BoundaryId : dealii::types::boundary_id
     {
-      left   = 0, ///< x = 0, periodic with right
-      right  = 1, ///< x = L
-      bottom = 2, ///< y = 0, rear (free) surface of the target: absorbing
-      top    = 3  ///< y = H*, front of the flyer: absorbing
+      left            = 0, ///< x = 0, periodic with right
+      right           = 1, ///< x = L
+      bottom          = 2, ///< y = 0, rear (free) surface of the target
+      top             = 3, ///< y = H*, front of the flyer
+      target_top      = 5, ///< target surface facing the specimen
+      specimen_bottom = 6, ///< specimen surface facing the target
+      specimen_top    = 7, ///< specimen surface facing the flyer
+      flyer_bottom    = 8  ///< flyer surface facing the specimen
     };
+
+    /// The four surfaces that may carry roughness, in the order of
+    /// StackMesh::roughness and of the subsections
+    /// "Geometry/Roughness/<surface_name(i)>".
+    constexpr std::array<dealii::types::boundary_id, 4> contact_surfaces = {
+      {BoundaryId::target_top,
+       BoundaryId::specimen_bottom,
+       BoundaryId::specimen_top,
+       BoundaryId::flyer_bottom}};
+
+    /// "Target top", "Specimen bottom", "Specimen top", "Flyer bottom".
+    const char *
+    surface_name(const unsigned int surface);
 
     /**
      * Geometry of the plate stack of DESIGN.md section 1 (paper Sec. 2.3,
@@ -50,6 +74,13 @@ namespace GrainShear
       double max_element_size_um = 2.; ///< cap on the graded h (µm)
       unsigned int global_refinements =
         0; ///< uniform refinements of the coarse mesh
+      /// Specimen-target interface: bonded (shared nodes) or contact.
+      std::string target_interface = "bonded";
+      /// Flyer-specimen interface: bonded (shared nodes) or contact.
+      std::string flyer_interface = "bonded";
+      /// structured (a graded block; each coarse cell is a grain) or
+      /// polycrystal (Voronoi grains, Geometry/Polycrystal).
+      std::string specimen_mesh = "structured";
 
       void
       declare(dealii::ParameterHandler &prm);
@@ -76,15 +107,49 @@ namespace GrainShear
                  const bool   fine_at_start,
                  const bool   fine_at_end);
 
+    /// What make_stack_mesh() built besides the triangulation.
+    struct StackMesh
+    {
+      /// Grain id of every coarse cell (by coarse cell index): the grain of
+      /// a polycrystal piece, the coarse cell id (p4est tree) for a structured
+      /// specimen (each coarse cell one grain), invalid_unsigned_int in steel.
+      std::vector<unsigned int> grain_of_coarse_cell;
+      /// Coarse periodic face pairs on x = 0/L (all bodies) given to
+      /// add_periodicity; the DoFs weld only those of the same grain.
+      std::vector<dealii::GridTools::PeriodicFacePair<
+        typename dealii::parallel::distributed::Triangulation<2>::cell_iterator>>
+        periodic_faces;
+      /// Lines for the log: polycrystal statistics, roughness measured on
+      /// the mesh nodes.
+      std::vector<std::string> report;
+    };
+
     /**
-     * Build the bonded stack (target, specimen, flyer sharing vertices: this
-     * is the backbone configuration; separate bodies with contact come with
-     * the contact capability), colorize boundaries, set material ids to the
-     * Body, make it periodic in x (add_periodicity) and refine.
-     * Returns the periodic face pairs for the DoF constraints.
+     * Build the plate stack of DESIGN.md section 1: target [0, H1], specimen
+     * [H1, H1 + H], flyer [H1 + H + g, H*] (reference heights), periodic in x
+     * (add_periodicity), material ids = Body, boundary ids = BoundaryId, and
+     * refine (anvils and a structured specimen: Global refinements; a
+     * polycrystal: the refinements its element size asks for).
+     *
+     * A bonded interface is a line of shared nodes; a contact interface
+     * separates the bodies (each owns its nodes; surfaces get the ids
+     * target_top ... flyer_bottom). A polycrystal specimen needs contact on
+     * both interfaces (its boundary nodes do not match the anvils'). Rough
+     * surfaces (@p roughness, in the order of contact_surfaces) are put on
+     * their profiles by SurfaceShiftManifold (manifold id = body); a bonded
+     * interface follows its lower surface's profile and its upper surface
+     * must be flat. Each rough surface is measured back from the mesh nodes
+     * (Eqs. 12-13, λ) and a generated one refused if it misses its request
+     * by more than 10 % (check_measures).
      */
-    std::vector<dealii::GridTools::PeriodicFacePair<
-      typename dealii::parallel::distributed::Triangulation<2>::cell_iterator>>
+    StackMesh
+    make_stack_mesh(dealii::parallel::distributed::Triangulation<2> &tria,
+                    const StackParameters                           &stack,
+                    const PolycrystalParameters                     &polycrystal,
+                    const std::array<RoughnessParameters, 4>        &roughness);
+
+    /// The same with a structured specimen and flat surfaces.
+    StackMesh
     make_stack_mesh(dealii::parallel::distributed::Triangulation<2> &tria,
                     const StackParameters                           &stack);
   } // namespace Geometry

@@ -3,13 +3,19 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <grainshear/geometry/polycrystal.h>
+#include <grainshear/geometry/roughness.h>
 #include <grainshear/geometry/stack.h>
+#include <grainshear/materials/cohesive_triangular.h>
+#include <grainshear/materials/facet_strength.h>
 #include <grainshear/materials/law_table.h>
+#include <grainshear/physics/contact.h>
 #include <grainshear/output/field_output.h>
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/physics/loading.h>
 #include <grainshear/solver/time_stepping.h>
 
+#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +31,14 @@ namespace GrainShear
     struct RunParameters
     {
       Geometry::StackParameters      stack;
+      Geometry::PolycrystalParameters polycrystal;
+      /// Per surface, in the order of Geometry::contact_surfaces.
+      std::array<Geometry::RoughnessParameters, 4> roughness;
+      /// Subsection "Materials/Grain boundaries": the cohesive law and the
+      /// per-facet strengths (read after parsing, see parse_remaining()).
+      Materials::CohesiveTriangular::Parameters   cohesive;
+      Materials::FacetStrengthSampler::Parameters facet_strength;
+      Physics::ContactParameters                  contact;
       Materials::SteelParameters     steel;
       Materials::CeramicParameters   ceramic;
       Physics::LoadingParameters     loading;
@@ -35,6 +49,11 @@ namespace GrainShear
       /// Declare every entry in @p prm, bound to the members above.
       void
       declare(dealii::ParameterHandler &prm);
+
+      /// Read the parts declared with declare_entry (not bound to members)
+      /// and run the cross-checks; after parsing.
+      void
+      parse_remaining(dealii::ParameterHandler &prm);
     };
 
     /// A problem with the input, with a message meant for the user.

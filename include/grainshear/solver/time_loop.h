@@ -169,6 +169,8 @@ namespace GrainShear
       std::vector<unsigned char>
         component_of_dof; ///< 0: x, 1: y, per owned DoF
 
+      std::vector<std::string> mesh_report; ///< what the mesh builder said
+
       StableTimeStep stable_step;
       double         current_time  = 0;
       unsigned int   step          = 0;
