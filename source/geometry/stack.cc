@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <iomanip>
 #include <memory>
 #include <numeric>
@@ -363,6 +364,56 @@ namespace GrainShear
       const bool   flyer_contact  = stack.flyer_interface == "contact";
       const bool   grains         = stack.specimen_mesh == "polycrystal";
 
+      // Profiles: a bonded interface follows its lower surface.
+      std::array<std::shared_ptr<const SurfaceProfile>, 4> profile;
+      const bool contact_of_surface[4] = {target_contact,
+                                          target_contact,
+                                          flyer_contact,
+                                          flyer_contact};
+      for (unsigned int s = 0; s < 4; ++s)
+        if (roughness[s].model != "none")
+          {
+            AssertThrow(contact_of_surface[s] || s % 2 == 0,
+                        ExcMessage("Geometry/Roughness/" +
+                                   std::string(surface_name(s)) +
+                                   "/Model = " + roughness[s].model +
+                                   ": this surface is on a bonded interface, "
+                                   "which follows the profile of its lower "
+                                   "surface (" + surface_name(s - 1) +
+                                   "); set it to none or make the interface "
+                                   "contact."));
+            profile[s] = std::make_shared<const SurfaceProfile>(
+              make_profile(roughness[s], L));
+          }
+      // A contact interface starts closed at its highest point: the upper
+      // body is lifted by max (p_lower − p_upper) (plus a clearance far below
+      // the element size, for the chords between the nodes), so that the
+      // rough surfaces touch without overlapping.
+      auto lift = [&](const unsigned int lower_surface) {
+        const auto &lo = profile[lower_surface], &up = profile[lower_surface + 1];
+        if (!lo && !up)
+          return 0.;
+        double       most = -std::numeric_limits<double>::max();
+        const unsigned int n = 8192;
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const double x = L * i / n;
+            most = std::max(most,
+                            (lo ? lo->value(x) : 0.) - (up ? up->value(x) : 0.));
+          }
+        return most + 1e-4 * h0;
+      };
+      const double lift_target = target_contact ? lift(0) : 0.;
+      const double lift_flyer  = flyer_contact ? lift(2) : 0.;
+      StackMesh    result;
+      for (const double l : {lift_target, lift_flyer})
+        if (l > 1e-4 * h0 * 1.5)
+          result.report.push_back(
+            std::string("Rough contact interface (") +
+            (l == lift_target ? "target" : "flyer") +
+            "): the upper body is lifted by " + std::to_string(1e6 * l) +
+            " µm so that the surfaces touch at their highest point");
+
       // x: uniform; y: target fine at its top, specimen fine at both faces,
       // flyer fine at its bottom. Bonded neighbours are one block (shared
       // nodes); a contact interface starts a new block.
@@ -382,12 +433,13 @@ namespace GrainShear
       if (target_contact)
         blocks.emplace_back();
       if (!grains)
-        blocks.back().push_back({specimen_steps, Body::specimen, H1});
+        blocks.back().push_back(
+          {specimen_steps, Body::specimen, H1 + lift_target});
       if (flyer_contact)
         blocks.emplace_back();
-      blocks.back().push_back({flyer_steps, Body::flyer, H1 + H + g});
+      blocks.back().push_back(
+        {flyer_steps, Body::flyer, H1 + lift_target + H + lift_flyer + g});
 
-      StackMesh  result;
       CoarseMesh coarse;
       for (const auto &block : blocks)
         {
@@ -418,7 +470,8 @@ namespace GrainShear
       PolycrystalMesh grain_mesh;
       if (grains)
         {
-          const auto tessellation = make_tessellation(polycrystal, L, H1, H);
+          const auto tessellation =
+            make_tessellation(polycrystal, L, H1 + lift_target, H);
           grain_mesh = make_polycrystal_mesh(tessellation, polycrystal);
           coarse.add_polycrystal(grain_mesh);
           std::ostringstream s;
@@ -434,31 +487,14 @@ namespace GrainShear
           result.report.push_back(s.str());
         }
 
-      // Profiles: a bonded interface follows its lower surface.
-      std::array<std::shared_ptr<const SurfaceProfile>, 4> profile;
-      const bool contact_of_surface[4] = {target_contact,
-                                          target_contact,
-                                          flyer_contact,
-                                          flyer_contact};
-      for (unsigned int s = 0; s < 4; ++s)
-        if (roughness[s].model != "none")
-          {
-            AssertThrow(contact_of_surface[s] || s % 2 == 0,
-                        ExcMessage("Geometry/Roughness/" +
-                                   std::string(surface_name(s)) +
-                                   "/Model = " + roughness[s].model +
-                                   ": this surface is on a bonded interface, "
-                                   "which follows the profile of its lower "
-                                   "surface (" + surface_name(s - 1) +
-                                   "); set it to none or make the interface "
-                                   "contact."));
-            profile[s] = std::make_shared<const SurfaceProfile>(
-              make_profile(roughness[s], L));
-          }
       // Each body's chart: its own surfaces, or across a bonded interface
       // the lower body's profile (so both sides of the shared line agree).
-      const double bottom_of[3] = {0., H1, H1 + H + g};
-      const double top_of[3]    = {H1, H1 + H, H1 + H + g + H1};
+      const double bottom_of[3] = {0.,
+                                   H1 + lift_target,
+                                   H1 + lift_target + H + lift_flyer + g};
+      const double top_of[3]    = {H1,
+                                   H1 + lift_target + H,
+                                   bottom_of[2] + H1};
       std::array<std::shared_ptr<const SurfaceProfile>, 3> lower, upper;
       upper[Body::target]   = profile[0];
       lower[Body::specimen] = target_contact ? profile[1] : profile[0];

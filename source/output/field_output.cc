@@ -63,7 +63,8 @@ namespace GrainShear
       const DoFHandler<2>                              &temperature_dof_handler,
       const LinearAlgebra::distributed::Vector<double> &temperature,
       const std::vector<CellField>                     &cell_fields,
-      const double                                      time)
+      const double                                      time,
+      const LinearAlgebra::distributed::Vector<double> *contact)
     {
       if (parameters.field_format == "none")
         return;
@@ -84,6 +85,18 @@ namespace GrainShear
       data_out.add_data_vector(temperature_dof_handler,
                                temperature,
                                "temperature_K");
+      // Contact state in the displacement layout (ContactInterfaces::
+      // status_field): x holds the status bits, y the nodal pressure.
+      if (contact)
+        data_out.add_data_vector(*contact,
+                                 std::vector<std::string>{"contact_status",
+                                                          "contact_pressure_Pa"},
+                                 DataOut<2>::type_dof_data,
+                                 std::vector<DataComponentInterpretation::
+                                               DataComponentInterpretation>(
+                                   2,
+                                   DataComponentInterpretation::
+                                     component_is_scalar));
       for (const auto &field : cell_fields)
         data_out.add_data_vector(field.second,
                                  field.first,

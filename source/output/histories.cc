@@ -30,7 +30,24 @@ namespace GrainShear
               "max_temperature_specimen_K",
               "max_temperature_flyer_K",
               "max_plastic_strain_rate_target_per_s",
-              "max_plastic_strain_rate_flyer_per_s"};
+              "max_plastic_strain_rate_flyer_per_s",
+              "cohesive_stored_energy_J_per_m",
+              "cohesive_dissipated_energy_J_per_m",
+              "grain_boundary_friction_work_J_per_m",
+              "cracked_fraction_softening",
+              "cracked_fraction_failed",
+              "failed_facets",
+              "contact_work_J_per_m",
+              "contact_area_percent_target",
+              "contact_normal_traction_GPa_target",
+              "contact_shear_traction_GPa_target",
+              "effective_friction_target",
+              "sliding_um_target",
+              "contact_area_percent_flyer",
+              "contact_normal_traction_GPa_flyer",
+              "contact_shear_traction_GPa_flyer",
+              "effective_friction_flyer",
+              "sliding_um_flyer"};
     }
 
     std::vector<double>
@@ -56,7 +73,24 @@ namespace GrainShear
               r.max_temperature[1],
               r.max_temperature[2],
               r.max_plastic_strain_rate[0],
-              r.max_plastic_strain_rate[2]};
+              r.max_plastic_strain_rate[2],
+              r.cohesive_stored_energy,
+              r.cohesive_dissipated_energy,
+              r.grain_boundary_friction_work,
+              r.cracked_fraction_softening,
+              r.cracked_fraction_failed,
+              double(r.n_failed_facets),
+              r.contact_work,
+              100. * r.contact[0].area_fraction,
+              1e-9 * r.contact[0].normal_traction,
+              1e-9 * r.contact[0].shear_traction,
+              r.contact[0].friction_coefficient,
+              1e6 * r.contact[0].sliding,
+              100. * r.contact[1].area_fraction,
+              1e-9 * r.contact[1].normal_traction,
+              1e-9 * r.contact[1].shear_traction,
+              r.contact[1].friction_coefficient,
+              1e6 * r.contact[1].sliding};
     }
 
     HistoryWriter::HistoryWriter(const std::string &filename,

@@ -58,6 +58,13 @@ namespace GrainShear
                         "(numerical, not physical; must exceed the largest "
                         "penetration in one step).",
                         Patterns::Double(1e-3, 1.));
+      prm.add_parameter("Penetration stop",
+                        penetration_stop,
+                        "A run stops (after writing its fields) when a node "
+                        "is left deeper than this in the other surface after "
+                        "the correction, relative to Geometry/Stack/Element "
+                        "size (dimensionless).",
+                        Patterns::Double(0., 10.));
       prm.leave_subsection();
       prm.leave_subsection();
     }

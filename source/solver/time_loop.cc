@@ -65,6 +65,42 @@ namespace GrainShear
       dofs.reinit(weld);
       temperature_dofs.reinit(weld);
 
+      // Couplings beyond the cell neighbourhood read their partner DoFs as
+      // extra ghosts: the other side of every grain boundary, and both
+      // surfaces of every contact interface on every rank.
+      with_cohesive = polycrystal;
+      std::vector<Physics::ContactInterfaces::InterfaceSpec> specs;
+      contact_slot.clear();
+      if (stack.target_interface == "contact")
+        {
+          specs.push_back({"target",
+                           Geometry::BoundaryId::target_top,
+                           Geometry::BoundaryId::specimen_bottom});
+          contact_slot.push_back(0);
+        }
+      if (stack.flyer_interface == "contact")
+        {
+          specs.push_back({"flyer",
+                           Geometry::BoundaryId::specimen_top,
+                           Geometry::BoundaryId::flyer_bottom});
+          contact_slot.push_back(1);
+        }
+      with_contact = !specs.empty();
+      std::vector<types::global_dof_index> extra;
+      if (with_cohesive)
+        extra = cohesive.collect(dofs, grain_of_coarse);
+      if (with_contact)
+        {
+          const auto more =
+            contact.collect(dofs, specs, 1e-6 * stack.width_um);
+          extra.insert(extra.end(), more.begin(), more.end());
+        }
+      dofs.add_ghost_indices(extra);
+      if (with_cohesive)
+        cohesive.reinit(dofs,
+                        run_parameters.cohesive,
+                        run_parameters.facet_strength);
+
       // Laws and densities per owned cell.
       const unsigned int n_owned = dofs.active_cells.size();
       grain_of_cell.assign(n_owned, numbers::invalid_unsigned_int);
@@ -103,6 +139,9 @@ namespace GrainShear
       temperature.update_ghost_values();
 
       Physics::assemble_lumped_mass(dofs, density, mass);
+      mass.update_ghost_values();
+      if (with_contact)
+        contact.reinit(dofs, run_parameters.contact, mass);
       dofs.initialize_vector(inverse_mass);
       for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
         inverse_mass.local_element(i) =
@@ -200,6 +239,27 @@ namespace GrainShear
       stable_step.transit = std::get<0>(best);
       stable_step.dt =
         run_parameters.time_stepping.safety_factor * stable_step.transit;
+      // The cohesive springs add to the highest frequency: with the bulk's
+      // ω_b = 2/transit, Δt = safety · 2/√(ω_b² + ω_coh²).
+      Physics::CohesiveForce::StiffnessLimit springs;
+      if (with_cohesive)
+        {
+          springs = cohesive.stiffness_limit(
+            mass,
+            1e-6 * run_parameters.polycrystal.element_size_um,
+            run_parameters.cohesive.youngs_modulus);
+          const double omega_b = 2. / stable_step.transit;
+          const double dt      = run_parameters.time_stepping.safety_factor *
+                            2. /
+                            std::sqrt(omega_b * omega_b + springs.omega_squared);
+          if (dt < stable_step.dt)
+            {
+              stable_step.dt              = dt;
+              stable_step.cohesive_limited = true;
+              stable_step.where           = springs.where;
+              stable_step.body            = Geometry::Body::specimen;
+            }
+        }
       stable_step.where = std::get<1>(best);
       stable_step.body  = std::get<2>(best);
       // Explicit conduction must be stable with the same step; it nearly
@@ -220,7 +280,8 @@ namespace GrainShear
       history_rows.clear();
       initial_energy                 = 0;
       const Output::HistoryRow first = measure();
-      initial_energy = first.kinetic_energy + first.stored_energy;
+      initial_energy = first.kinetic_energy + first.stored_energy +
+                       first.cohesive_stored_energy;
 
       for (const auto &line : mesh_report)
         pcout << line << "\n";
@@ -239,9 +300,27 @@ namespace GrainShear
             << " at (" << 1e6 * stable_step.where[0] << ", "
             << 1e6 * stable_step.where[1] << ") um)"
             << (stable_step.heat_limited ? ", limited by conduction" : "")
+            << (stable_step.cohesive_limited ?
+                  ", lowered by the cohesive springs" :
+                  "")
             << "\nHeat: " << run_parameters.heat.model
             << ", stable conduction step " << 1e9 * heat.stable_time_step()
             << " ns" << std::endl;
+      if (with_cohesive)
+        pcout << "Grain boundaries: " << cohesive.n_facets() << " facets, "
+              << 1e6 * cohesive.total_length()
+              << " µm; initial stiffness k_n up to "
+              << 1e-15 * springs.normal_stiffness
+              << " GPa/µm, stiffness ratio k_n h/E up to "
+              << springs.stiffness_ratio << " (lambda_cr "
+              << (run_parameters.cohesive.initial_stiffness > 0 ?
+                    "from the fixed initial stiffness" :
+                    std::to_string(run_parameters.cohesive.lambda_cr))
+              << ")" << std::endl;
+      if (with_contact)
+        pcout << "Contact: " << specs.size() << " interface(s), "
+              << contact.n_nodes() << " surface nodes, friction coefficient "
+              << run_parameters.contact.friction_coefficient << std::endl;
     }
 
     void
@@ -256,6 +335,8 @@ namespace GrainShear
                   0.);
       const auto sums =
         bulk.add_internal_forces(u, f, dt, &temperature, &heat_power);
+      if (with_cohesive)
+        cohesive_sums = cohesive.add_forces(u, f);
       stored_energy = sums.stored_energy;
       plastic_power = sums.plastic_power;
       const unsigned int n_failed = Utilities::MPI::sum(sums.n_failed, comm);
@@ -267,6 +348,8 @@ namespace GrainShear
       f.compress(VectorOperation::add);
       heat_power.compress(VectorOperation::add);
       bulk.commit_state();
+      if (with_cohesive)
+        cohesive.commit_state();
     }
 
     void
@@ -296,6 +379,28 @@ namespace GrainShear
             uu[i] += dt * vv[i];
           }
       }
+      if (with_contact)
+        {
+          TimerOutput::Scope scope(timer, "Contact - search and correction");
+          contact.correct(u, v, dt);
+          const double tolerance =
+            run_parameters.contact.penetration_stop *
+            1e-6 * run_parameters.stack.element_size_um;
+          if (contact.penetration_exceeded(tolerance))
+            {
+              current_time += dt;
+              ++step;
+              write_fields();
+              throw SimulationUnstable(
+                "Contact penetration beyond the tolerance (" +
+                std::to_string(1e6 * tolerance) + " µm) at t = " +
+                std::to_string(1e6 * current_time) + " us (step " +
+                std::to_string(step) + "): " +
+                contact.penetration_diagnostic() +
+                ". Fields up to here are in " +
+                run_parameters.output.directory + "/.");
+            }
+        }
       {
         TimerOutput::Scope scope(timer, "Bulk - internal forces");
         compute_internal_forces(dt);
@@ -346,6 +451,12 @@ namespace GrainShear
         heat_content,
         force_x,
         force_y,
+        coh_stored,
+        coh_dissipated,
+        coh_friction,
+        coh_softening,
+        coh_failed,
+        coh_n_failed,
         n_sums
       };
       double local[n_sums] = {};
@@ -369,6 +480,15 @@ namespace GrainShear
         bulk.force_on_nodes(u, interface_cells, interface_nodes);
       local[force_x] = F[0];
       local[force_y] = F[1];
+      if (with_cohesive)
+        {
+          local[coh_stored]     = cohesive_sums.stored_energy;
+          local[coh_dissipated] = cohesive_sums.dissipated_energy;
+          local[coh_friction]   = cohesive_sums.friction_work;
+          local[coh_softening]  = cohesive_sums.softening_length;
+          local[coh_failed]     = cohesive_sums.failed_length;
+          local[coh_n_failed]   = cohesive_sums.n_failed;
+        }
       double global[n_sums];
       Utilities::MPI::sum(ArrayView<const double>(local, n_sums),
                           comm,
@@ -399,9 +519,42 @@ namespace GrainShear
       row.heat_content              = global[heat_content];
       row.interface_shear_traction  = global[force_x] / L;
       row.interface_normal_traction = -global[force_y] / L;
-      row.energy_balance_error      = row.kinetic_energy + row.stored_energy +
-                                 row.plastic_work - initial_energy -
-                                 row.boundary_work;
+      if (with_cohesive)
+        {
+          row.cohesive_stored_energy       = global[coh_stored];
+          row.cohesive_dissipated_energy   = global[coh_dissipated];
+          row.grain_boundary_friction_work = global[coh_friction];
+          row.cracked_fraction_softening =
+            global[coh_softening] / cohesive.total_length();
+          row.cracked_fraction_failed =
+            global[coh_failed] / cohesive.total_length();
+          row.n_failed_facets = std::lround(global[coh_n_failed]);
+        }
+      if (with_contact)
+        {
+          const auto measures = contact.measure(u);
+          for (unsigned int i = 0; i < measures.size(); ++i)
+            {
+              auto &m                = row.contact[contact_slot[i]];
+              m.area_fraction        = measures[i].contact_area_fraction;
+              m.normal_traction      = measures[i].normal_traction;
+              m.shear_traction       = measures[i].shear_traction;
+              m.friction_coefficient = measures[i].friction_coefficient;
+              m.sliding              = measures[i].sliding;
+            }
+          row.contact_work = contact.work();
+          // A contact target interface: its traction is the contact's.
+          if (run_parameters.stack.target_interface == "contact")
+            {
+              row.interface_normal_traction = row.contact[0].normal_traction;
+              row.interface_shear_traction  = row.contact[0].shear_traction;
+            }
+        }
+      row.energy_balance_error =
+        row.kinetic_energy + row.stored_energy + row.cohesive_stored_energy +
+        row.plastic_work + row.cohesive_dissipated_energy +
+        row.grain_boundary_friction_work - initial_energy - row.boundary_work -
+        row.contact_work;
       for (unsigned int b = 0; b < 3; ++b)
         {
           row.max_temperature[b]         = maxima[b];
@@ -455,13 +608,28 @@ namespace GrainShear
       dofs.distribute_slaves(v_out);
       temperature_dofs.distribute_slaves(T_out);
       u.update_ghost_values();
+      VectorType contact_state;
+      if (with_contact)
+        {
+          dofs.initialize_vector(contact_state);
+          contact.status_field(contact_state);
+          dofs.distribute_slaves(contact_state);
+        }
       field_writer->write(dofs.dof_handler,
                           u_out,
                           v_out,
                           temperature_dofs.dof_handler,
                           T_out,
                           cell_fields(),
-                          current_time);
+                          current_time,
+                          with_contact ? &contact_state : nullptr);
+      // The crack pattern goes with the fields.
+      if (with_cohesive && run_parameters.output.field_format != "none")
+        cohesive.write_crack_pattern(run_parameters.output.directory,
+                                     field_outputs,
+                                     current_time,
+                                     u);
+      ++field_outputs;
     }
 
     void

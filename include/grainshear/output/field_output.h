@@ -53,7 +53,9 @@ namespace GrainShear
         const dealii::DoFHandler<2> &temperature_dof_handler,
         const dealii::LinearAlgebra::distributed::Vector<double> &temperature,
         const std::vector<CellField>                             &cell_fields,
-        const double                                              time);
+        const double                                              time,
+        const dealii::LinearAlgebra::distributed::Vector<double> *contact =
+          nullptr);
 
     private:
       const OutputParameters                      parameters;

@@ -32,7 +32,32 @@ namespace GrainShear
       double boundary_work = 0; ///< work done by the boundary tractions (J/m)
       double plastic_work  = 0; ///< plastic work dissipated ∫ Ẇ^p dV dt (J/m)
       double heat_content  = 0; ///< Σ C (T − T_initial) (J/m)
-      /// E_kin + E_stored + W_plastic − E_0 − W_boundary (J/m)
+      /// Grain boundaries: recoverable energy of the cohesive springs,
+      /// cohesive energy dissipated and friction work on failed facets (J/m).
+      double cohesive_stored_energy        = 0;
+      double cohesive_dissipated_energy    = 0;
+      double grain_boundary_friction_work  = 0;
+      /// Length of the grain boundaries softening / failed over their total
+      /// length, and the number of failed facets.
+      double       cracked_fraction_softening = 0;
+      double       cracked_fraction_failed    = 0;
+      unsigned int n_failed_facets            = 0;
+      /// Work of the contact impulses, accumulated (J/m): ≈ 0 for
+      /// frictionless contact, −(friction dissipation) with Coulomb μ.
+      double contact_work = 0;
+      /// Per contact interface (0: target-specimen, 1: specimen-flyer), zero
+      /// for a bonded one (Sec. 3.1, Fig. 8).
+      struct ContactMeasures
+      {
+        double area_fraction        = 0; ///< share of the length in contact
+        double normal_traction      = 0; ///< σ_n, compression > 0 (Pa)
+        double shear_traction       = 0; ///< τ (Pa)
+        double friction_coefficient = 0; ///< μ_eff = |τ| / σ_n
+        double sliding              = 0; ///< relative x displacement (m)
+      };
+      ContactMeasures contact[2];
+      /// E_kin + E_stored + ψ_coh + W_plastic + D_coh + W_friction − E_0 −
+      /// W_boundary − W_contact (J/m)
       double energy_balance_error = 0;
       /// Per body (target, specimen, flyer): largest nodal temperature (K)
       /// and largest equivalent plastic strain rate at a point (1/s).

@@ -34,6 +34,9 @@ namespace GrainShear
       /// taken to belong to another part of the surface (not a physical
       /// parameter; must exceed the largest penetration in one step).
       double capture_depth = 0.5;
+      /// Penetration left after the correction, relative to the element
+      /// size at the surfaces, at which the solver stops the run.
+      double penetration_stop = 0.1;
 
       /// Declare the entries in "Physics/Contact", bound to the members.
       void

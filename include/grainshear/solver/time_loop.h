@@ -11,6 +11,8 @@
 #include <grainshear/parameters/run_parameters.h>
 #include <grainshear/physics/absorbing_boundary.h>
 #include <grainshear/physics/bulk_force.h>
+#include <grainshear/physics/cohesive_force.h>
+#include <grainshear/physics/contact_interfaces.h>
 #include <grainshear/physics/dof_tables.h>
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/solver/time_stepping.h>
@@ -40,8 +42,10 @@ namespace GrainShear
      *   v^{n+½} = v^n + ½Δt M⁻¹ (f^n − C (v^n − v∞))
      *   u^{n+1} = u^n + Δt v^{n+½}
      *   (M + ½Δt C) v^{n+1} = M v^{n+½} + ½Δt (f^{n+1} + C v∞)
-     * where f is the internal force and C the diagonal absorbing-boundary
-     * damping (Eqs. 8-11), implicit so it does not shrink Δt.
+     * where f is the internal force (bulk and cohesive grain boundaries)
+     * and C the diagonal absorbing-boundary damping (Eqs. 8-11), implicit so
+     * it does not shrink Δt. Contact (Sec. 2.4) corrects v^{n+½} and u^{n+1}
+     * after the prediction (Taylor & Flanagan's predictor-corrector).
      */
     class TimeLoop
     {
@@ -108,6 +112,28 @@ namespace GrainShear
       {
         return bulk;
       }
+      /// The grain boundaries (valid with a polycrystal specimen).
+      const Physics::CohesiveForce &
+      cohesive_force() const
+      {
+        return cohesive;
+      }
+      bool
+      has_grain_boundaries() const
+      {
+        return with_cohesive;
+      }
+      /// The contact interfaces (valid if any interface is contact).
+      const Physics::ContactInterfaces &
+      contact_interfaces() const
+      {
+        return contact;
+      }
+      bool
+      has_contact() const
+      {
+        return with_contact;
+      }
       const VectorType &
       velocity() const
       {
@@ -149,6 +175,15 @@ namespace GrainShear
       Materials::LawTable                     laws;
       Physics::BulkForce                      bulk;
       Physics::AbsorbingBoundary              boundaries;
+      Physics::CohesiveForce                  cohesive;
+      Physics::ContactInterfaces              contact;
+      bool                                    with_cohesive = false;
+      bool                                    with_contact  = false;
+      /// Which of the two interfaces (target, flyer) is a contact one, in
+      /// the order of contact.interfaces().
+      std::vector<unsigned int>               contact_slot;
+      Physics::CohesiveForce::Sums            cohesive_sums; ///< local, last
+      unsigned int                            field_outputs = 0;
 
       std::vector<unsigned int>
         grain_of_cell; ///< per owned cell; invalid in steel

@@ -26,6 +26,7 @@ namespace GrainShear
       double           transit = 0; ///< smallest h / c (s)
       dealii::Point<2> where;       ///< centre of the limiting cell (m)
       unsigned int     body = 0;    ///< its body id
+      bool cohesive_limited = false; ///< Δt lowered by the cohesive springs
       bool heat_limited = false;    ///< Δt set by explicit conduction instead
     };
   } // namespace Solver
