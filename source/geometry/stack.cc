@@ -97,6 +97,14 @@ namespace GrainShear
                         "Flyer-specimen interface: bonded or contact (see "
                         "Target interface). A non-zero Gap needs contact.",
                         Patterns::Selection("bonded|contact"));
+      prm.add_parameter("Flyer",
+                        with_flyer,
+                        "true: the flyer layer is part of the mesh; false: "
+                        "the stack ends at the specimen's top, which is then "
+                        "the absorbing top boundary with the ceramic's "
+                        "impedance (the friction cell of Sec. 3; Gap and "
+                        "Flyer interface are not used).",
+                        Patterns::Bool());
       prm.add_parameter("Specimen mesh",
                         specimen_mesh,
                         "structured: a graded block whose coarse cells are "
@@ -112,13 +120,14 @@ namespace GrainShear
     void
     StackParameters::check() const
     {
-      AssertThrow(gap_um == 0. || flyer_interface == "contact",
+      AssertThrow(gap_um == 0. || (with_flyer && flyer_interface == "contact"),
                   ExcMessage("Geometry/Stack/Gap = " + std::to_string(gap_um) +
-                             " µm needs Geometry/Stack/Flyer interface = "
-                             "contact: bonded bodies share their nodes."));
+                             " µm needs Geometry/Stack/Flyer = true and "
+                             "Flyer interface = contact: bonded bodies share "
+                             "their nodes."));
       AssertThrow(specimen_mesh == "structured" ||
                     (target_interface == "contact" &&
-                     flyer_interface == "contact"),
+                     (flyer_interface == "contact" || !with_flyer)),
                   ExcMessage("Geometry/Stack/Specimen mesh = polycrystal "
                              "needs Target interface = contact and Flyer "
                              "interface = contact: the grains' boundary nodes "
@@ -258,9 +267,10 @@ namespace GrainShear
         }
 
         /// The polycrystal's cells, its bottom and top faces renamed to the
-        /// specimen's contact surfaces.
+        /// specimen's contact surfaces (the top stays the stack's top
+        /// without a flyer).
         void
-        add_polycrystal(const PolycrystalMesh &mesh)
+        add_polycrystal(const PolycrystalMesh &mesh, const bool with_flyer)
         {
           const unsigned int offset = vertices.size();
           vertices.insert(vertices.end(),
@@ -281,7 +291,7 @@ namespace GrainShear
                 i += offset;
               if (line.boundary_id == BoundaryId::bottom)
                 line.boundary_id = BoundaryId::specimen_bottom;
-              else if (line.boundary_id == BoundaryId::top)
+              else if (line.boundary_id == BoundaryId::top && with_flyer)
                 line.boundary_id = BoundaryId::specimen_top;
               boundary.boundary_lines.push_back(line);
             }
@@ -361,7 +371,8 @@ namespace GrainShear
       const double hm = 1e-6 * stack.max_element_size_um;
       const double r  = stack.grading_ratio;
       const bool   target_contact = stack.target_interface == "contact";
-      const bool   flyer_contact  = stack.flyer_interface == "contact";
+      const bool   flyer_contact =
+        stack.with_flyer && stack.flyer_interface == "contact";
       const bool   grains         = stack.specimen_mesh == "polycrystal";
 
       // Profiles: a bonded interface follows its lower surface.
@@ -437,8 +448,9 @@ namespace GrainShear
           {specimen_steps, Body::specimen, H1 + lift_target});
       if (flyer_contact)
         blocks.emplace_back();
-      blocks.back().push_back(
-        {flyer_steps, Body::flyer, H1 + lift_target + H + lift_flyer + g});
+      if (stack.with_flyer)
+        blocks.back().push_back(
+          {flyer_steps, Body::flyer, H1 + lift_target + H + lift_flyer + g});
 
       CoarseMesh coarse;
       for (const auto &block : blocks)
@@ -462,7 +474,8 @@ namespace GrainShear
                              (first == Body::specimen ?
                                 BoundaryId::specimen_bottom :
                                 BoundaryId::flyer_bottom),
-                           last == Body::flyer ?
+                           last == Body::flyer ||
+                               (last == Body::specimen && !stack.with_flyer) ?
                              BoundaryId::top :
                              (last == Body::specimen ? BoundaryId::specimen_top :
                                                        BoundaryId::target_top));
@@ -473,7 +486,7 @@ namespace GrainShear
           const auto tessellation =
             make_tessellation(polycrystal, L, H1 + lift_target, H);
           grain_mesh = make_polycrystal_mesh(tessellation, polycrystal);
-          coarse.add_polycrystal(grain_mesh);
+          coarse.add_polycrystal(grain_mesh, stack.with_flyer);
           std::ostringstream s;
           s << std::setprecision(4) << "Polycrystal: " << grain_mesh.n_grains
             << " grains, mean size " << 1e6 * tessellation.measured_grain_size

@@ -78,7 +78,7 @@ namespace GrainShear
                            Geometry::BoundaryId::specimen_bottom});
           contact_slot.push_back(0);
         }
-      if (stack.flyer_interface == "contact")
+      if (stack.with_flyer && stack.flyer_interface == "contact")
         {
           specs.push_back({"flyer",
                            Geometry::BoundaryId::specimen_top,
@@ -159,10 +159,26 @@ namespace GrainShear
         sides.push_back(
           {Geometry::BoundaryId::bottom, rho * c1, rho * cs, Tensor<1, 2>()});
       if (loading.top_boundary == "absorbing")
-        sides.push_back({Geometry::BoundaryId::top,
-                         rho * c1,
-                         rho * cs,
-                         loading.flyer_velocity()});
+        {
+          // The top is the flyer (steel), or without a flyer the specimen:
+          // its isotropic constants, or for anisotropic grains the
+          // Voigt-Reuss-Hill average of Table 1 (E = 473.1 GPa, ν = 0.178).
+          const auto  &ceramic = run_parameters.ceramic;
+          const bool   iso     = ceramic.model == "isotropic";
+          const double E  = stack.with_flyer ?
+                              1e9 * run_parameters.steel.youngs_modulus_GPa :
+                              (iso ? 1e9 * ceramic.youngs_modulus_GPa : 473.1e9);
+          const double nu = stack.with_flyer ?
+                              run_parameters.steel.poisson_ratio :
+                              (iso ? ceramic.poisson_ratio : 0.178);
+          const double rho_top = stack.with_flyer ? rho : ceramic.density;
+          const double lambda  = E * nu / ((1. + nu) * (1. - 2. * nu));
+          const double mu      = E / (2. * (1. + nu));
+          sides.push_back({Geometry::BoundaryId::top,
+                           std::sqrt(rho_top * (lambda + 2. * mu)),
+                           std::sqrt(rho_top * mu),
+                           loading.flyer_velocity()});
+        }
       boundaries.reinit(dofs, sides);
       damped_dofs.clear();
       for (unsigned int i = 0; i < boundaries.damping.locally_owned_size(); ++i)

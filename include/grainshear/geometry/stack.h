@@ -78,6 +78,9 @@ namespace GrainShear
       std::string target_interface = "bonded";
       /// Flyer-specimen interface: bonded (shared nodes) or contact.
       std::string flyer_interface = "bonded";
+      /// false: no flyer layer; the stack ends at the specimen's top, which
+      /// is the absorbing boundary (the Sec. 3 friction cell).
+      bool with_flyer = true;
       /// structured (a graded block; each coarse cell is a grain) or
       /// polycrystal (Voronoi grains, Geometry/Polycrystal).
       std::string specimen_mesh = "structured";
