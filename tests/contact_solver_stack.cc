@@ -4,7 +4,7 @@
 // V0 = 148 m/s, alpha = 18 deg, periodic in x. References:
 // a. Flat frictionless target interface, absorbing top and bottom (L = 4,
 //    H = 20, H1 = 10 um, h = 0.5 um): 1-D impedance matching of equal bodies,
-//    sigma_n = rho c1 V0 cos(a) / 2 = 3.348 GPa: the mean contact normal
+//    sigma_n = rho c1 V0 cos(a) / 2 = 3.347 GPa: the mean contact normal
 //    traction over [0.3, 3] ns (before the wave reflected at the top could
 //    return) within 1 % of it, the contact area 100 %; frictionless: |tau| <
 //    1e-3 sigma_n, the rear transverse velocity < 1e-3 V0 sin(a), and the
