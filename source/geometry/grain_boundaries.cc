@@ -17,12 +17,6 @@ namespace GrainShear
 
     namespace
     {
-      struct CoarseFace
-      {
-        unsigned int cell, face;
-        Point<2>     v0, v1, center;
-      };
-
       /// Coarse faces binned by their centres, for matching to a tolerance.
       class CenterIndex
       {
@@ -85,12 +79,7 @@ namespace GrainShear
         double covered = 0;
       };
 
-      struct CoarsePair
-      {
-        std::array<CoarseFace, 2> side;
-        Tensor<1, 2>              shift;
-        bool                      periodic;
-      };
+      using CoarsePair = CoarseGrainBoundaryPair;
 
       /**
        * Step 1 of find_grain_boundary_face_pairs(): the coarse faces on
@@ -217,6 +206,15 @@ namespace GrainShear
         return coarse_pairs;
       }
     } // namespace
+
+    std::vector<CoarseGrainBoundaryPair>
+    match_coarse_grain_boundary_faces(
+      const Triangulation<2>          &tria,
+      const std::vector<unsigned int> &grain_of_coarse_cell,
+      unsigned int                    &n_welded)
+    {
+      return match_coarse_faces(tria, grain_of_coarse_cell, n_welded);
+    }
 
     GrainBoundaryTable
     find_grain_boundary_face_pairs(

@@ -24,123 +24,19 @@ namespace GrainShear
     {
       using Materials::CohesiveTriangular;
 
-      struct CoarseFace
-      {
-        unsigned int cell, face;
-        Point<2>     v0, v1, center;
-      };
+      using Geometry::CoarseFace;
+      using CoarsePair = Geometry::CoarseGrainBoundaryPair;
 
-      struct CoarsePair
-      {
-        std::array<CoarseFace, 2> side;
-        Tensor<1, 2>              shift;
-      };
-
-      /**
-       * The coarse grain-boundary face pairs, numbered exactly as
-       * Geometry::find_grain_boundary_face_pairs() numbers them (its
-       * match_coarse_faces() is file-local in grain_boundaries.cc, so the
-       * same steps are repeated here; collect() checks the resulting facet
-       * ids against that function): grain-boundary faces in coarse-cell and
-       * face order, each paired with the face of the same centre when first
-       * met, then the faces on x = 0 with those on x = L of another grain;
-       * side 0 is the face of the lower coarse cell index. The coarse mesh
-       * is on every rank, so the result is the same everywhere.
-       */
+      /// The coarse pairs, numbered as find_grain_boundary_face_pairs()
+      /// numbers them (collect() checks the facet ids against it).
       std::vector<CoarsePair>
       match_coarse_faces(const Triangulation<2>          &tria,
                          const std::vector<unsigned int> &grain_of_coarse_cell)
       {
-        std::vector<CoarseFace> gb, left, right;
-        double                  shortest = std::numeric_limits<double>::max();
-        double                  x_left   = std::numeric_limits<double>::max();
-        double                  x_right  = -std::numeric_limits<double>::max();
-        for (const auto &cell : tria.cell_iterators_on_level(0))
-          for (const unsigned int f : cell->face_indices())
-            if (cell->at_boundary(f))
-              {
-                const auto       face = cell->face(f);
-                const CoarseFace cf{static_cast<unsigned int>(cell->index()),
-                                    f,
-                                    face->vertex(0),
-                                    face->vertex(1),
-                                    face->center()};
-                const auto       id = face->boundary_id();
-                if (id == Geometry::grain_boundary_id)
-                  gb.push_back(cf);
-                else if (id == Geometry::BoundaryId::left)
-                  {
-                    left.push_back(cf);
-                    x_left = std::min(x_left, cf.center[0]);
-                  }
-                else if (id == Geometry::BoundaryId::right)
-                  {
-                    right.push_back(cf);
-                    x_right = std::max(x_right, cf.center[0]);
-                  }
-                else
-                  continue;
-                shortest = std::min(shortest, cf.v0.distance(cf.v1));
-              }
-        const double tol = 1e-6 * shortest;
-
-        std::vector<CoarsePair> pairs;
-        const auto add_pair = [&](const CoarseFace   &a,
-                                  const CoarseFace   &b,
-                                  const Tensor<1, 2> &shift_a_to_b) {
-          const bool a_first =
-            a.cell < b.cell || (a.cell == b.cell && a.face < b.face);
-          pairs.push_back({{{a_first ? a : b, a_first ? b : a}},
-                           a_first ? shift_a_to_b : -shift_a_to_b});
-        };
-        // Matching by centre: a sorted sweep in x instead of the binned
-        // index of grain_boundaries.cc; same pairs, same order.
-        {
-          std::vector<unsigned int> order(gb.size());
-          for (unsigned int i = 0; i < gb.size(); ++i)
-            order[i] = i;
-          std::sort(order.begin(), order.end(), [&](unsigned a, unsigned b) {
-            return gb[a].center[0] < gb[b].center[0];
-          });
-          std::vector<unsigned int> rank_of(gb.size());
-          for (unsigned int k = 0; k < order.size(); ++k)
-            rank_of[order[k]] = k;
-          std::vector<bool> done(gb.size(), false);
-          for (unsigned int i = 0; i < gb.size(); ++i)
-            {
-              if (done[i])
-                continue;
-              int partner = -1;
-              for (int dir : {-1, 1})
-                for (int k = static_cast<int>(rank_of[i]) + dir;
-                     k >= 0 && k < static_cast<int>(order.size()) &&
-                     std::abs(gb[order[k]].center[0] - gb[i].center[0]) <=
-                       tol;
-                     k += dir)
-                  if (gb[order[k]].center.distance(gb[i].center) <= tol)
-                    partner = order[k];
-              AssertThrow(partner >= 0,
-                          ExcMessage("CohesiveForce: a coarse grain-boundary "
-                                     "face has no partner."));
-              done[i] = done[partner] = true;
-              add_pair(gb[i], gb[partner], Tensor<1, 2>());
-            }
-        }
-        if (!left.empty())
-          {
-            Tensor<1, 2> shift;
-            shift[0] = x_right - x_left;
-            for (const CoarseFace &l : left)
-              for (const CoarseFace &r : right)
-                if (r.center.distance(l.center + shift) <= tol)
-                  {
-                    if (grain_of_coarse_cell[l.cell] !=
-                        grain_of_coarse_cell[r.cell])
-                      add_pair(l, r, shift);
-                    break;
-                  }
-          }
-        return pairs;
+        unsigned int n_welded = 0;
+        return Geometry::match_coarse_grain_boundary_faces(tria,
+                                                           grain_of_coarse_cell,
+                                                           n_welded);
       }
 
       /// Parameter of x along the segment v0 -> v1.

@@ -593,7 +593,10 @@ namespace GrainShear
           {"sigma_zz_GPa", Vector<float>(n_active)},
           {"plastic_strain", Vector<float>(n_active)},
           {"plastic_strain_rate_per_s", Vector<float>(n_active)},
-          {"plastic_work_rate_W_per_m3", Vector<float>(n_active)}};
+          {"plastic_work_rate_W_per_m3", Vector<float>(n_active)},
+          {"grain_axis_along_z", Vector<float>(n_active)},
+          {"grain_angle_deg", Vector<float>(n_active)}};
+      const bool anisotropic = run_parameters.ceramic.model != "isotropic";
       const float rank = Utilities::MPI::this_mpi_process(comm);
       for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
         {
@@ -611,6 +614,13 @@ namespace GrainShear
           fields[7].second[i]  = plastic.first;
           fields[8].second[i]  = plastic.second;
           fields[9].second[i]  = bulk.cell_plastic_work_rate(c);
+          // Grain orientation (DESIGN.md section 2): which crystal axis lies
+          // along z, and the in-plane angle; -1 in steel and isotropic grains.
+          const bool grain = anisotropic && grain_of_cell[c] !=
+                                              numbers::invalid_unsigned_int;
+          const auto &o = laws.orientation_of_law(law_of_cell[c]);
+          fields[10].second[i] = grain ? o.axis_along_z : -1.f;
+          fields[11].second[i] = grain ? o.angle * 180. / M_PI : -1.f;
         }
       return fields;
     }

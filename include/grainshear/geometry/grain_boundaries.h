@@ -59,6 +59,35 @@ namespace GrainShear
       std::uint64_t facet_id;
     };
 
+    /// A face of a coarse cell: cell index, face number, end points, centre.
+    struct CoarseFace
+    {
+      unsigned int     cell, face;
+      dealii::Point<2> v0, v1, center;
+    };
+
+    /// Two coarse faces on one grain boundary; side 0 is the face of the
+    /// lower coarse cell index; side 1 lies at side 0 + shift.
+    struct CoarseGrainBoundaryPair
+    {
+      std::array<CoarseFace, 2> side;
+      dealii::Tensor<1, 2>      shift;
+      bool                      periodic; ///< across x = 0/L
+    };
+
+    /**
+     * Step 1 of find_grain_boundary_face_pairs(), the numbering every facet
+     * id starts from: the coarse faces with grain_boundary_id matched by
+     * their centres, and those on x = 0 with those on x = L of a different
+     * grain (@p n_welded counts the same-grain ones). The coarse mesh is on
+     * every rank, so the result is the same everywhere.
+     */
+    std::vector<CoarseGrainBoundaryPair>
+    match_coarse_grain_boundary_faces(
+      const dealii::Triangulation<2>  &tria,
+      const std::vector<unsigned int> &grain_of_coarse_cell,
+      unsigned int                    &n_welded);
+
     /// The pairs, and what the search saw.
     struct GrainBoundaryTable
     {
