@@ -16,9 +16,9 @@
 //    stops the top (1-D, equal impedance: v_top = V0 cos(a) - 2 V0 cos(a) / 2
 //    = 0), and the release passes into the bonded target, so the top stays at
 //    rest while the flyer keeps V0 cos(a): the flyer contact area first
-//    becomes > 0 at t_c = H/c1 + g / (V0 cos a) = 3.073 ns. Checked within
-//    h/c1 + 2 dt (the front is spread over about an element, the first
-//    contact is seen in the step after the overlap).
+//    becomes > 0 at t_c = H/c1 + g / (V0 cos a) = 3.074 ns (L = 4, H1 = 10,
+//    h = 0.5 um). Checked within h/c1 + 2 dt (the front is spread over about
+//    an element, the first contact is seen in the step after the overlap).
 // c. Energy, frictionless flat target contact, free top and bottom (H = 10,
 //    H1 = 10 um, flyer bonded): the impact at t = 0 and the separation after
 //    the target's round trip 2 H1/c1 = 3.3 ns (t_end = 10 ns). The kinematic
@@ -33,10 +33,16 @@
 //    the balance is closed), and |contact_work| / E0 < 1e-6 (frictionless:
 //    the impulses are normal and do no work on the sliding).
 // d. Rough target top (generated: lambda = 4 um on L = 8 um, R_t = 0.4, R_a =
-//    0.067, RMS = 0.08 um, h = 0.5 um, flat specimen bottom, absorbing):
+//    0.067, RMS = 0.08 um, H = H1 = 10 um, h = 0.5 um, flat specimen
+//    bottom, absorbing top and bottom):
 //    the contact area (%, integer) and sigma_n (GPa, one decimal) at 1, 2 and
 //    3 ns, no reference but the same on 1 and 2 ranks; checked: area in
 //    (0, 100], sigma_n > 0.
+// Measured (1 and 2 ranks): a. sigma_n / ref - 1 = 0.0075, |tau| ~ 1e-17
+// sigma_n, sliding slope exact to 1e-15; b. first contact 0.62 dt after t_c
+// (h/c1 = 2 dt); c. max error / predicted loss = 0.976 (h = 1) and 0.968
+// (h = 0.5), contact work ~ 1e-15 E0; d. 9 %, 44 %, 50 % and 0.86, 2.88,
+// 3.38 GPa. The five runs take about 4 s on 1 rank, 16 s on 2.
 #include "simulation.h"
 #include "tests.h"
 
