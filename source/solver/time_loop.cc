@@ -65,41 +65,7 @@ namespace GrainShear
       dofs.reinit(weld);
       temperature_dofs.reinit(weld);
 
-      // Couplings beyond the cell neighbourhood read their partner DoFs as
-      // extra ghosts: the other side of every grain boundary, and both
-      // surfaces of every contact interface on every rank.
-      with_cohesive = polycrystal;
-      std::vector<Physics::ContactInterfaces::InterfaceSpec> specs;
-      contact_slot.clear();
-      if (stack.target_interface == "contact")
-        {
-          specs.push_back({"target",
-                           Geometry::BoundaryId::target_top,
-                           Geometry::BoundaryId::specimen_bottom});
-          contact_slot.push_back(0);
-        }
-      if (stack.with_flyer && stack.flyer_interface == "contact")
-        {
-          specs.push_back({"flyer",
-                           Geometry::BoundaryId::specimen_top,
-                           Geometry::BoundaryId::flyer_bottom});
-          contact_slot.push_back(1);
-        }
-      with_contact = !specs.empty();
-      std::vector<types::global_dof_index> extra;
-      if (with_cohesive)
-        extra = cohesive.collect(dofs, grain_of_coarse);
-      if (with_contact)
-        {
-          const auto more =
-            contact.collect(dofs, specs, 1e-6 * stack.width_um);
-          extra.insert(extra.end(), more.begin(), more.end());
-        }
-      dofs.add_ghost_indices(extra);
-      if (with_cohesive)
-        cohesive.reinit(dofs,
-                        run_parameters.cohesive,
-                        run_parameters.facet_strength);
+      setup_couplings(grain_of_coarse);
 
       // Laws and densities per owned cell.
       const unsigned int n_owned = dofs.active_cells.size();
@@ -334,9 +300,51 @@ namespace GrainShear
                     std::to_string(run_parameters.cohesive.lambda_cr))
               << ")" << std::endl;
       if (with_contact)
-        pcout << "Contact: " << specs.size() << " interface(s), "
+        pcout << "Contact: " << contact.interfaces().size()
+              << " interface(s), "
               << contact.n_nodes() << " surface nodes, friction coefficient "
               << run_parameters.contact.friction_coefficient << std::endl;
+    }
+
+    void
+    TimeLoop::setup_couplings(const std::vector<unsigned int> &grain_of_coarse)
+    {
+      // Couplings beyond the cell neighbourhood read their partner DoFs as
+      // extra ghosts: the other side of every grain boundary, and both
+      // surfaces of every contact interface on every rank.
+      const auto &stack = run_parameters.stack;
+      with_cohesive     = stack.specimen_mesh == "polycrystal";
+      std::vector<Physics::ContactInterfaces::InterfaceSpec> specs;
+      contact_slot.clear();
+      if (stack.target_interface == "contact")
+        {
+          specs.push_back({"target",
+                           Geometry::BoundaryId::target_top,
+                           Geometry::BoundaryId::specimen_bottom});
+          contact_slot.push_back(0);
+        }
+      if (stack.with_flyer && stack.flyer_interface == "contact")
+        {
+          specs.push_back({"flyer",
+                           Geometry::BoundaryId::specimen_top,
+                           Geometry::BoundaryId::flyer_bottom});
+          contact_slot.push_back(1);
+        }
+      with_contact = !specs.empty();
+      std::vector<types::global_dof_index> extra;
+      if (with_cohesive)
+        extra = cohesive.collect(dofs, grain_of_coarse);
+      if (with_contact)
+        {
+          const auto more =
+            contact.collect(dofs, specs, 1e-6 * stack.width_um);
+          extra.insert(extra.end(), more.begin(), more.end());
+        }
+      dofs.add_ghost_indices(extra);
+      if (with_cohesive)
+        cohesive.reinit(dofs,
+                        run_parameters.cohesive,
+                        run_parameters.facet_strength);
     }
 
     void

@@ -157,6 +157,11 @@ namespace GrainShear
       }
 
     private:
+      /// Couplings beyond the cell neighbourhood (grain boundaries, contact
+      /// interfaces): their partner DoFs become extra ghosts, then their
+      /// tables are built. Before any vector is initialized.
+      void
+      setup_couplings(const std::vector<unsigned int> &grain_of_coarse);
       void
       check_stability();
       void
