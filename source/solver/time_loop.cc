@@ -360,7 +360,11 @@ namespace GrainShear
       const auto sums =
         bulk.add_internal_forces(u, f, dt, &temperature, &heat_power);
       if (with_cohesive)
-        cohesive_sums = cohesive.add_forces(u, f);
+        {
+          // Nested in "Bulk - internal forces" when called from advance().
+          TimerOutput::Scope scope(timer, "Grain boundaries - cohesive forces");
+          cohesive_sums = cohesive.add_forces(u, f);
+        }
       stored_energy = sums.stored_energy;
       plastic_power = sums.plastic_power;
       const unsigned int n_failed = Utilities::MPI::sum(sums.n_failed, comm);
