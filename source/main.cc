@@ -89,7 +89,20 @@ main(int argc, char **argv)
                     << "/" << std::endl;
         }
       GrainShear::Solver::TimeLoop simulation(run, comm, std::cout);
-      simulation.setup();
+      // What setup refuses (a roughness or a polycrystal it cannot mesh, a
+      // profile or seeds file with an error) is a problem with the input.
+      try
+        {
+          simulation.setup();
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          if (root)
+            std::cerr << "grainshear: error in the input (building the mesh "
+                         "and tables): "
+                      << GrainShear::Parameters::user_message(e) << std::endl;
+          return 2;
+        }
       simulation.run();
     }
   catch (const GrainShear::Solver::SimulationUnstable &e)

@@ -3,7 +3,12 @@
 // give exit code 2 and a message naming the file, the line and the parameter
 // (the expected text below is deal.II's ParameterHandler wording, reduced to
 // its "additional information"), and must not create the output directory
-// (nothing half-written). A correct file followed by --print-parameters and
+// (nothing half-written). The cross-checks of the stack layout (a gap on a
+// bonded interface, a polycrystal between bonded anvils) are refused the same
+// way. What only mesh building can find (a roughness the width cannot carry,
+// a rough upper surface on a bonded interface) also exits with 2 and a message
+// naming the subsection; it comes after the output directory exists, so those
+// cases write elsewhere. A correct file followed by --print-parameters and
 // --help must exit 0.
 #include <sys/wait.h>
 
@@ -60,6 +65,26 @@ main()
     "cross_check.prm",
     "subsection Output\n  set Directory = must_not_exist\nend\n"
     "subsection Geometry\n  subsection Stack\n    set Element size = 3\n  end\nend\n");
+  check("gap_bonded.prm",
+        "subsection Output\n  set Directory = must_not_exist\nend\n"
+        "subsection Geometry\n  subsection Stack\n    set Gap = 1\n  end\nend\n");
+  check("polycrystal_bonded.prm",
+        "subsection Output\n  set Directory = must_not_exist\nend\n"
+        "subsection Geometry\n  subsection Stack\n"
+        "    set Specimen mesh = polycrystal\n  end\nend\n");
+  // λ = 15 µm on a 50 µm wide cell: 50/3 and 50/4 are both more than 10 %
+  // off (doc/roughness.md).
+  check("roughness_width.prm",
+        "subsection Output\n  set Directory = setup_errors\nend\n"
+        "subsection Geometry\n  subsection Stack\n    set Width = 50\n"
+        "    set Target interface = contact\n  end\n"
+        "  subsection Roughness\n    subsection Target top\n"
+        "      set Model = generated\n    end\n  end\nend\n");
+  check("roughness_bonded_upper.prm",
+        "subsection Output\n  set Directory = setup_errors\nend\n"
+        "subsection Geometry\n  subsection Roughness\n"
+        "    subsection Specimen bottom\n      set Model = generated\n"
+        "      set Mean peak spacing = 20\n    end\n  end\nend\n");
   std::string message;
   dealii::deallog << "missing file: exit code "
                   << run("no_such_file.prm", message) << std::endl

@@ -52,24 +52,24 @@ namespace GrainShear
         r.check();
     }
 
+    // deal.II's exceptions carry a long header (source file, function,
+    // condition); the user needs the "additional information" only.
+    std::string
+    user_message(const ExceptionBase &e)
+    {
+      std::ostringstream s;
+      e.print_info(s);
+      std::string m = s.str();
+      while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
+        m.pop_back();
+      const std::string prefix = "    ";
+      if (m.compare(0, prefix.size(), prefix) == 0)
+        m.erase(0, prefix.size());
+      return m;
+    }
+
     namespace
     {
-      // deal.II's exceptions carry a long header (source file, function,
-      // condition); the user needs the "additional information" only.
-      std::string
-      user_message(const ExceptionBase &e)
-      {
-        std::ostringstream s;
-        e.print_info(s);
-        std::string m = s.str();
-        while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
-          m.pop_back();
-        const std::string prefix = "    ";
-        if (m.compare(0, prefix.size(), prefix) == 0)
-          m.erase(0, prefix.size());
-        return m;
-      }
-
       template <typename Parse>
       void
       parse_and_check(const Parse      &parse,

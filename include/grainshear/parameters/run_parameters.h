@@ -56,6 +56,11 @@ namespace GrainShear
       parse_remaining(dealii::ParameterHandler &prm);
     };
 
+    /// The "additional information" of a deal.II exception (what an
+    /// ExcMessage says), without the source location: for the user.
+    std::string
+    user_message(const dealii::ExceptionBase &e);
+
     /// A problem with the input, with a message meant for the user.
     class InputError : public std::runtime_error
     {
