@@ -571,11 +571,13 @@ namespace GrainShear
               m.sliding              = measures[i].sliding;
             }
           row.contact_work = contact.work();
-          // A contact target interface: its traction is the contact's.
+          // A contact target interface: its traction is the contact's. The
+          // contact's τ is the force on the specimen; the interface columns
+          // are the specimen's traction on the target: the opposite.
           if (run_parameters.stack.target_interface == "contact")
             {
               row.interface_normal_traction = row.contact[0].normal_traction;
-              row.interface_shear_traction  = row.contact[0].shear_traction;
+              row.interface_shear_traction  = -row.contact[0].shear_traction;
             }
         }
       row.energy_balance_error =
