@@ -8,11 +8,12 @@
 #   END_TIME_US  simulated time (default: the file's 1 us)
 #   OUT          output directory (default: output/friction_cell)
 # Environment: GRAINSHEAR (the executable; default $GRAINSHEAR_BUILD/grainshear
-# or /work/build/grainshear), NP (ranks, default 2), PNG (figure path).
+# from contrib/environment.sh), NP (ranks, default 2), PNG (figure path).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 source="$(dirname "$here")"
-exe="${GRAINSHEAR:-${GRAINSHEAR_BUILD:-/work/build}/grainshear}"
+source "$here/environment.sh"
+exe="${GRAINSHEAR:-$GRAINSHEAR_BUILD/grainshear}"
 np="${NP:-2}"
 end_time="${1:-}"
 out="${2:-output/friction_cell}"

@@ -42,7 +42,9 @@
 // sigma_n, sliding slope exact to 1e-15; b. first contact 0.62 dt after t_c
 // (h/c1 = 2 dt); c. max error / predicted loss = 0.976 (h = 1) and 0.968
 // (h = 0.5), contact work ~ 1e-15 E0; d. 9 %, 44 %, 50 % and 0.86, 2.88,
-// 3.38 GPa. The five runs take about 4 s on 1 rank, 16 s on 2.
+// 3.38 GPa (these figures at safety factor 0.5; with the contact cap of
+// Physics/Contact/Safety factor = 0.2, sigma_n at 1 ns rounds to 0.8). The
+// five runs take about 4 s on 1 rank, 16 s on 2 (at 0.5).
 #include "simulation.h"
 #include "tests.h"
 

@@ -226,13 +226,15 @@ main(int argc, char **argv)
             << std::endl;
 
   // (c) rounded histories of the cracking run (compared between 1 and 2
-  // ranks through the .output files).
+  // ranks through the .output files). D to two digits, and no softening
+  // fraction: softening amplifies the round-off of the different summation
+  // order on 2 ranks (relative 2e-5 in D; the softening length differed by
+  // 1e-3 of itself at 6 ns, when a point crosses lambda_cr a step apart).
   for (const auto &r : rows)
     if (std::fmod(r.time + 1e-13, 1e-9) < 5e-12)
       dealii::deallog << "t_ns " << rounded(r.time * 1e9, 3) << " v_rear "
                       << rounded(r.normal_velocity_rear, 3) << " D "
-                      << rounded(r.cohesive_dissipated_energy, 3)
-                      << " softening " << rounded(r.cracked_fraction_softening)
+                      << rounded(r.cohesive_dissipated_energy, 2)
                       << " failed " << rounded(r.cracked_fraction_failed)
                       << " n_failed " << r.n_failed_facets << std::endl;
   dealii::deallog << "spall: failed facets at the end " << last.n_failed_facets

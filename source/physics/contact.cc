@@ -65,6 +65,15 @@ namespace GrainShear
                         "the correction, relative to Geometry/Stack/Element "
                         "size (dimensionless).",
                         Patterns::Double(0., 10.));
+      prm.add_parameter("Safety factor",
+                        safety_factor,
+                        "Cap on Solver/Time stepping/Safety factor while a "
+                        "contact interface is present (dimensionless): "
+                        "frictionless sliding over rough surfaces pumped "
+                        "energy into the mesh at 0.5 and much less at 0.3; "
+                        "at 0.2 the energy balance held to 2 % of E0 "
+                        "(doc/contact_kernel.md).",
+                        Patterns::Double(0.01, 1.));
       prm.leave_subsection();
       prm.leave_subsection();
     }

@@ -219,8 +219,17 @@ namespace GrainShear
                             return std::get<0>(a) < std::get<0>(b);
                           });
       stable_step.transit = std::get<0>(best);
-      stable_step.dt =
-        run_parameters.time_stepping.safety_factor * stable_step.transit;
+      // Contact caps the safety factor: frictionless sliding over rough
+      // surfaces pumps energy into the mesh at larger steps
+      // (doc/contact_kernel.md, "Time step with contact").
+      stable_step.safety = run_parameters.time_stepping.safety_factor;
+      if (with_contact &&
+          run_parameters.contact.safety_factor < stable_step.safety)
+        {
+          stable_step.safety          = run_parameters.contact.safety_factor;
+          stable_step.contact_limited = true;
+        }
+      stable_step.dt = stable_step.safety * stable_step.transit;
       // The cohesive springs add to the highest frequency: with the bulk's
       // ω_b = 2/transit, Δt = safety · 2/√(ω_b² + ω_coh²).
       Physics::CohesiveForce::StiffnessLimit springs;
@@ -231,7 +240,7 @@ namespace GrainShear
             1e-6 * run_parameters.polycrystal.element_size_um,
             run_parameters.cohesive.youngs_modulus);
           const double omega_b = 2. / stable_step.transit;
-          const double dt      = run_parameters.time_stepping.safety_factor *
+          const double dt      = stable_step.safety *
                             2. /
                             std::sqrt(omega_b * omega_b + springs.omega_squared);
           if (dt < stable_step.dt)
@@ -276,7 +285,8 @@ namespace GrainShear
         pcout << ", " << laws.law(1).description();
       pcout << "\nTime step: " << std::setprecision(4) << 1e9 * stable_step.dt
             << " ns (safety factor "
-            << run_parameters.time_stepping.safety_factor
+            << stable_step.safety
+            << (stable_step.contact_limited ? ", capped by Physics/Contact" : "")
             << " x smallest transit time " << 1e9 * stable_step.transit
             << " ns, in the " << Geometry::body_name(stable_step.body)
             << " at (" << 1e6 * stable_step.where[0] << ", "

@@ -37,6 +37,11 @@ namespace GrainShear
       /// Penetration left after the correction, relative to the element
       /// size at the surfaces, at which the solver stops the run.
       double penetration_stop = 0.1;
+      /// Largest safety factor of the time step (on the smallest transit
+      /// time) while contact interfaces are present: sliding over rough
+      /// surfaces creates energy at larger steps (measured; see
+      /// doc/contact_kernel.md).
+      double safety_factor = 0.2;
 
       /// Declare the entries in "Physics/Contact", bound to the members.
       void

@@ -26,6 +26,8 @@ namespace GrainShear
       double           transit = 0; ///< smallest h / c (s)
       dealii::Point<2> where;       ///< centre of the limiting cell (m)
       unsigned int     body = 0;    ///< its body id
+      double safety = 0;            ///< the safety factor used
+      bool contact_limited  = false; ///< safety factor capped for contact
       bool cohesive_limited = false; ///< Δt lowered by the cohesive springs
       bool heat_limited = false;    ///< Δt set by explicit conduction instead
     };
