@@ -38,6 +38,14 @@
 //    the contact area (%, integer) and sigma_n (GPa, one decimal) at 1, 2 and
 //    3 ns, no reference but the same on 1 and 2 ranks; checked: area in
 //    (0, 100], sigma_n > 0.
+// e. Rough frictionless sliding (d's cell, 0.2 us, 9 um of sliding across
+//    x = 0/L) at the default contact cap of the time step (safety 0.2):
+//    energy conservation, the balance error below 1 % of E0 and the contact
+//    work never positive (frictionless impulses cannot create energy; the
+//    inelastic node impacts at new contacts dissipate). Measured: max error
+//    0.42 % of E0, contact work -8.2 % of E0 at 0.2 us; without the cap (0.5)
+//    the error is 2.0 % and the contact work positive (+2.9 %), growing to
+//    +117 % by 0.5 us (doc/contact_kernel.md).
 // Measured (1 and 2 ranks): a. sigma_n / ref - 1 = 0.0075, |tau| ~ 1e-17
 // sigma_n, sliding slope exact to 1e-15; b. first contact 0.62 dt after t_c
 // (h/c1 = 2 dt); c. max error / predicted loss = 0.976 (h = 1) and 0.968
@@ -283,6 +291,35 @@ main(int argc, char **argv)
         }
     dealii::deallog << "d: area in (0, 100 %] and sigma_n > 0 after 0.5 ns: "
                     << sane << std::endl;
+  }
+
+  // e. Energy of rough frictionless sliding (case d's cell, 0.2 us: 9 um of
+  //    sliding, more than the width) at the default contact cap of the time
+  //    step (Physics/Contact/Safety factor = 0.2).
+  {
+    std::vector<Row> rows;
+    double           dt = 0;
+    const bool       done =
+      run(stack(8, 10, 10, 0.5, "  set Target interface = contact\n") +
+            "subsection Geometry\n subsection Roughness\n  subsection Target top\n"
+            "   set Model = generated\n   set Mean peak spacing = 4\n"
+            "   set Peak-to-valley height = 0.4\n   set Ra = 0.067\n"
+            "   set RMS = 0.08\n  end\n end\nend\n" +
+            end_time(0.2) + GrainShearTests::steel_specimen() +
+            GrainShearTests::quiet_output("output_contact_stack_e", 1e-2),
+          rows,
+          dt);
+    const double E0 = rows.front().kinetic_energy;
+    double       worst = 0, most_work = -1;
+    for (const auto &r : rows)
+      {
+        worst     = std::max(worst, std::abs(r.energy_balance_error) / E0);
+        most_work = std::max(most_work, r.contact_work / E0);
+      }
+    dealii::deallog << "e: no penetration stop: " << done
+                    << ", max |balance error| / E0 < 1 %: " << (worst < 0.01)
+                    << ", contact work never positive (no energy created): "
+                    << (most_work <= 1e-12) << std::endl;
   }
   dealii::deallog << "OK" << std::endl;
 }
