@@ -219,17 +219,10 @@ namespace GrainShear
                             return std::get<0>(a) < std::get<0>(b);
                           });
       stable_step.transit = std::get<0>(best);
-      // Contact caps the safety factor: frictionless sliding over rough
-      // surfaces pumps energy into the mesh at larger steps
-      // (doc/contact_kernel.md, "Time step with contact").
-      stable_step.safety = run_parameters.time_stepping.safety_factor;
-      if (with_contact &&
-          run_parameters.contact.safety_factor < stable_step.safety)
-        {
-          stable_step.safety          = run_parameters.contact.safety_factor;
-          stable_step.contact_limited = true;
-        }
-      stable_step.dt = stable_step.safety * stable_step.transit;
+      stable_step.where   = std::get<1>(best);
+      stable_step.body    = std::get<2>(best);
+      stable_step.safety  = run_parameters.time_stepping.safety_factor;
+      stable_step.dt      = stable_step.safety * stable_step.transit;
       // The cohesive springs add to the highest frequency: with the bulk's
       // ω_b = 2/transit, Δt = safety · 2/√(ω_b² + ω_coh²).
       Physics::CohesiveForce::StiffnessLimit springs;
@@ -240,19 +233,31 @@ namespace GrainShear
             1e-6 * run_parameters.polycrystal.element_size_um,
             run_parameters.cohesive.youngs_modulus);
           const double omega_b = 2. / stable_step.transit;
-          const double dt      = stable_step.safety *
-                            2. /
+          const double dt      = stable_step.safety * 2. /
                             std::sqrt(omega_b * omega_b + springs.omega_squared);
           if (dt < stable_step.dt)
             {
-              stable_step.dt              = dt;
+              stable_step.dt               = dt;
               stable_step.cohesive_limited = true;
-              stable_step.where           = springs.where;
-              stable_step.body            = Geometry::Body::specimen;
+              stable_step.where            = springs.where;
+              stable_step.body             = Geometry::Body::specimen;
             }
         }
-      stable_step.where = std::get<1>(best);
-      stable_step.body  = std::get<2>(best);
+      // Contact caps the step on the transit time: frictionless sliding over
+      // rough surfaces pumps energy into the mesh at larger steps
+      // (doc/contact_kernel.md, "Time step with contact").
+      if (with_contact && run_parameters.contact.safety_factor *
+                              stable_step.transit <
+                            stable_step.dt)
+        {
+          stable_step.dt = run_parameters.contact.safety_factor *
+                           stable_step.transit;
+          stable_step.safety           = run_parameters.contact.safety_factor;
+          stable_step.contact_limited  = true;
+          stable_step.cohesive_limited = false;
+          stable_step.where            = std::get<1>(best);
+          stable_step.body             = std::get<2>(best);
+        }
       // Explicit conduction must be stable with the same step; it nearly
       // always is by orders of magnitude (ρ c h² / k ≫ h / c_1).
       const bool conduct = run_parameters.heat.model == "conduction";
@@ -284,17 +289,19 @@ namespace GrainShear
       if (run_parameters.ceramic.model == "isotropic")
         pcout << ", " << laws.law(1).description();
       pcout << "\nTime step: " << std::setprecision(4) << 1e9 * stable_step.dt
-            << " ns (safety factor "
-            << stable_step.safety
-            << (stable_step.contact_limited ? ", capped by Physics/Contact" : "")
-            << " x smallest transit time " << 1e9 * stable_step.transit
-            << " ns, in the " << Geometry::body_name(stable_step.body)
-            << " at (" << 1e6 * stable_step.where[0] << ", "
-            << 1e6 * stable_step.where[1] << ") um)"
-            << (stable_step.heat_limited ? ", limited by conduction" : "")
+            << " ns ("
             << (stable_step.cohesive_limited ?
-                  ", lowered by the cohesive springs" :
-                  "")
+                  "set by the cohesive springs, safety factor " :
+                  (stable_step.contact_limited ?
+                     "contact cap Physics/Contact/Safety factor " :
+                     "safety factor "))
+            << stable_step.safety << (stable_step.cohesive_limited ? "; " : " x ")
+            << "smallest transit time " << 1e9 * stable_step.transit
+            << " ns; limiting point in the "
+            << Geometry::body_name(stable_step.body) << " at ("
+            << 1e6 * stable_step.where[0] << ", " << 1e6 * stable_step.where[1]
+            << ") um)"
+            << (stable_step.heat_limited ? ", limited by conduction" : "")
             << "\nHeat: " << run_parameters.heat.model
             << ", stable conduction step " << 1e9 * heat.stable_time_step()
             << " ns" << std::endl;
