@@ -80,6 +80,17 @@ namespace
     return s.str();
   }
 
+  /// Cases d and e: L = 8 um, rough target top (lambda = 4 um).
+  std::string
+  rough_cell()
+  {
+    return stack(8, 10, 10, 0.5, "  set Target interface = contact\n") +
+           "subsection Geometry\n subsection Roughness\n  subsection Target "
+           "top\n   set Model = generated\n   set Mean peak spacing = 4\n"
+           "   set Peak-to-valley height = 0.4\n   set Ra = 0.067\n"
+           "   set RMS = 0.08\n  end\n end\nend\n";
+  }
+
   std::string
   end_time(const double t_us)
   {
@@ -256,12 +267,7 @@ main(int argc, char **argv)
     std::vector<Row> rows;
     double           dt = 0;
     const bool       done =
-      run(stack(8, 10, 10, 0.5, "  set Target interface = contact\n") +
-            "subsection Geometry\n subsection Roughness\n  subsection Target top\n"
-            "   set Model = generated\n   set Mean peak spacing = 4\n"
-            "   set Peak-to-valley height = 0.4\n   set Ra = 0.067\n"
-            "   set RMS = 0.08\n  end\n end\nend\n" +
-            end_time(0.003) + GrainShearTests::steel_specimen() +
+      run(rough_cell() + end_time(0.003) + GrainShearTests::steel_specimen() +
             GrainShearTests::quiet_output("output_contact_stack_d", 1e-3),
           rows,
           dt);
@@ -300,12 +306,7 @@ main(int argc, char **argv)
     std::vector<Row> rows;
     double           dt = 0;
     const bool       done =
-      run(stack(8, 10, 10, 0.5, "  set Target interface = contact\n") +
-            "subsection Geometry\n subsection Roughness\n  subsection Target top\n"
-            "   set Model = generated\n   set Mean peak spacing = 4\n"
-            "   set Peak-to-valley height = 0.4\n   set Ra = 0.067\n"
-            "   set RMS = 0.08\n  end\n end\nend\n" +
-            end_time(0.2) + GrainShearTests::steel_specimen() +
+      run(rough_cell() + end_time(0.2) + GrainShearTests::steel_specimen() +
             GrainShearTests::quiet_output("output_contact_stack_e", 1e-2),
           rows,
           dt);

@@ -207,6 +207,21 @@ namespace GrainShear
       }
     } // namespace
 
+    Tensor<1, 2>
+    reference_normal(const Triangulation<2>        &tria,
+                     const CoarseGrainBoundaryPair &pair)
+    {
+      const Tensor<1, 2> t = pair.side[0].v1 - pair.side[0].v0;
+      Tensor<1, 2>       normal;
+      normal[0]        = t[1] / t.norm();
+      normal[1]        = -t[0] / t.norm();
+      const auto cell0 =
+        Triangulation<2>::cell_iterator(&tria, 0, pair.side[0].cell);
+      if ((pair.side[0].center - cell0->center()) * normal < 0)
+        normal = -normal;
+      return normal;
+    }
+
     std::vector<CoarseGrainBoundaryPair>
     match_coarse_grain_boundary_faces(
       const Triangulation<2>          &tria,
@@ -292,16 +307,7 @@ namespace GrainShear
                         return a.t0 < b.t0;
                       });
           const double coarse_length = cp.side[0].v0.distance(cp.side[0].v1);
-          Tensor<1, 2> normal;
-          {
-            const Tensor<1, 2> t = cp.side[0].v1 - cp.side[0].v0;
-            normal[0]            = t[1] / t.norm();
-            normal[1]            = -t[0] / t.norm();
-            const auto cell0 =
-              Triangulation<2>::cell_iterator(&tria, 0, cp.side[0].cell);
-            if ((cp.side[0].center - cell0->center()) * normal < 0)
-              normal = -normal;
-          }
+          const Tensor<1, 2> normal = reference_normal(tria, cp);
           for (unsigned int i = 0, j = 0; i < A.size() && j < B.size();)
             {
               const double lo = std::max(A[i].t0, B[j].t0);

@@ -234,13 +234,7 @@ namespace GrainShear
             });
           const double       coarse_length = cp.side[0].v0.distance(cp.side[0].v1);
           const Tensor<1, 2> T             = cp.side[0].v1 - cp.side[0].v0;
-          Tensor<1, 2>       normal;
-          normal[0] = T[1] / T.norm();
-          normal[1] = -T[0] / T.norm();
-          const auto cell0 =
-            Triangulation<2>::cell_iterator(&tria, 0, cp.side[0].cell);
-          if ((cp.side[0].center - cell0->center()) * normal < 0)
-            normal = -normal;
+          const Tensor<1, 2> normal = Geometry::reference_normal(tria, cp);
           for (unsigned int i = 0, j = 0; i < A.size() && j < B.size();)
             {
               const double lo = std::max(A[i].t0, B[j].t0);

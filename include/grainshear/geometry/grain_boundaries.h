@@ -88,6 +88,12 @@ namespace GrainShear
       const std::vector<unsigned int> &grain_of_coarse_cell,
       unsigned int                    &n_welded);
 
+    /// Unit normal of a coarse pair's faces, from side 0 to side 1 (outward
+    /// from side 0's cell), in the reference configuration.
+    dealii::Tensor<1, 2>
+    reference_normal(const dealii::Triangulation<2>  &tria,
+                     const CoarseGrainBoundaryPair &pair);
+
     /// The pairs, and what the search saw.
     struct GrainBoundaryTable
     {
