@@ -97,6 +97,7 @@ main(int argc, char **argv)
         }
       catch (const dealii::ExceptionBase &e)
         {
+          simulation.disable_timing_output();
           if (root)
             std::cerr << "grainshear: error in the input (building the mesh "
                          "and tables): "

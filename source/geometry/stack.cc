@@ -384,6 +384,13 @@ namespace GrainShear
       for (unsigned int s = 0; s < 4; ++s)
         if (roughness[s].model != "none")
           {
+            AssertThrow(s < 2 || stack.with_flyer,
+                        ExcMessage("Geometry/Roughness/" +
+                                   std::string(surface_name(s)) +
+                                   "/Model = " + roughness[s].model +
+                                   ": there is no flyer (Geometry/Stack/Flyer "
+                                   "= false), so this surface is not a "
+                                   "contact surface; set it to none."));
             AssertThrow(contact_of_surface[s] || s % 2 == 0,
                         ExcMessage("Geometry/Roughness/" +
                                    std::string(surface_name(s)) +

@@ -64,6 +64,13 @@ namespace GrainShear
       void
       run();
 
+      /// No timing table at destruction (after an input error in setup()).
+      void
+      disable_timing_output()
+      {
+        timer.disable_output();
+      }
+
       /// One time step (no output, no checks): for tests and benchmarks.
       void
       advance();
