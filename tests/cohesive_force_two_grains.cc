@@ -26,6 +26,7 @@
 
 #include <set>
 
+#include "test_meshes.h"
 #include "tests.h"
 
 using namespace dealii;
@@ -39,24 +40,10 @@ main(int argc, char **argv)
   const MPI_Comm     comm = MPI_COMM_WORLD;
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
 
-  if (rank == 0)
-    std::ofstream("two_grains.txt") << "0 5\n10 5\n";
-  MPI_Barrier(comm);
-  Geometry::PolycrystalParameters prm;
-  prm.seeds_file       = "two_grains.txt";
-  prm.lloyd_iterations = 0;
-  const Geometry::Tessellation tess =
-    Geometry::make_tessellation(prm, 20e-6, 0., 10e-6);
-  const Geometry::PolycrystalMesh mesh =
-    Geometry::make_polycrystal_mesh(tess, prm);
   parallel::distributed::Triangulation<2> tria(comm);
-  Geometry::create_polycrystal_triangulation(tria, mesh);
-  std::vector<GridTools::PeriodicFacePair<Triangulation<2>::cell_iterator>>
-    periodic;
-  GridTools::collect_periodic_faces(
-    tria, Geometry::BoundaryId::left, Geometry::BoundaryId::right, 0, periodic);
-  tria.add_periodicity(periodic); // connectivity only (welds A's two pieces)
-  tria.refine_global(2);
+  const GrainShearTests::TwoGrains two = GrainShearTests::make_two_grains(tria);
+  const Geometry::Tessellation    &tess = two.tessellation;
+  const Geometry::PolycrystalMesh &mesh = two.mesh;
   const auto &grain = mesh.grain_of_cell;
   deallog << "grains " << tess.n_grains << ", grain-boundary length "
           << 1e6 * tess.grain_boundary_length << " um" << std::endl;

@@ -28,39 +28,13 @@
 #include <grainshear/physics/contact_interfaces.h>
 #include <grainshear/physics/lumped_mass.h>
 
+#include "test_meshes.h"
 #include "tests.h"
 
 using namespace dealii;
 using namespace GrainShear;
 
-namespace
-{
-  void
-  add_block(std::vector<Point<2>>    &vertices,
-            std::vector<CellData<2>> &cells,
-            const double              x0,
-            const double              x1,
-            const unsigned int        nx,
-            const double              y0,
-            const double              y1,
-            const unsigned int        ny,
-            const types::material_id  material)
-  {
-    const unsigned int base = vertices.size();
-    for (unsigned int j = 0; j <= ny; ++j)
-      for (unsigned int i = 0; i <= nx; ++i)
-        vertices.emplace_back(x0 + (x1 - x0) * i / nx, y0 + (y1 - y0) * j / ny);
-    for (unsigned int j = 0; j < ny; ++j)
-      for (unsigned int i = 0; i < nx; ++i)
-        {
-          CellData<2>        c;
-          const unsigned int v = base + j * (nx + 1) + i;
-          c.vertices           = {v, v + 1, v + nx + 1, v + nx + 2};
-          c.material_id        = material;
-          cells.push_back(c);
-        }
-  }
-} // namespace
+using GrainShearTests::add_block;
 
 void
 run(const double mu, const double T)
