@@ -273,10 +273,7 @@ namespace GrainShear
                 continue;
               // Isotropic refinement: the boundary face f of a child lies in
               // face f of its parent.
-              auto coarse = Triangulation<2>::cell_iterator(cell);
-              while (coarse->level() > 0)
-                coarse = coarse->parent();
-              const int s = slot[4 * coarse->index() + f];
+              const int s = slot[4 * coarse_cell_index(cell) + f];
               if (s < 0)
                 continue;
               const CoarsePair  &cp = coarse_pairs[s / 2];

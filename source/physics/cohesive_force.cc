@@ -155,10 +155,8 @@ namespace GrainShear
                 continue;
               // Isotropic refinement: boundary face f of a child lies in
               // face f of its parent.
-              auto c0 = Triangulation<2>::cell_iterator(cell);
-              while (c0->level() > 0)
-                c0 = c0->parent();
-              const int s = slot[4 * c0->index() + f];
+              const int s =
+                slot[4 * Geometry::coarse_cell_index(cell) + f];
               if (s < 0)
                 continue;
               if (!dofs_read)

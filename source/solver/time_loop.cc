@@ -1,6 +1,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
+#include <grainshear/geometry/grain_boundaries.h>
 #include <grainshear/geometry/stack.h>
 #include <grainshear/output/progress.h>
 #include <grainshear/physics/lumped_mass.h>
@@ -77,12 +78,8 @@ namespace GrainShear
           const auto &cell    = dofs.active_cells[c];
           const bool specimen = cell->material_id() == Geometry::Body::specimen;
           if (specimen)
-            {
-              DoFHandler<2>::cell_iterator coarse = cell;
-              while (coarse->level() > 0)
-                coarse = coarse->parent();
-              grain_of_cell[c] = grain_of_coarse[coarse->index()];
-            }
+            grain_of_cell[c] =
+              grain_of_coarse[Geometry::coarse_cell_index(cell)];
           law_of_cell[c] = laws.law_index(specimen, grain_of_cell[c]);
           density[c]     = laws.law(law_of_cell[c]).density();
         }

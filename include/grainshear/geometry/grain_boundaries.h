@@ -59,6 +59,17 @@ namespace GrainShear
       std::uint64_t facet_id;
     };
 
+    /// Index of the coarse (level-0) ancestor of @p cell, for the tables kept
+    /// per coarse cell (grain ids, coarse face slots); any cell iterator.
+    template <typename CellIterator>
+    unsigned int
+    coarse_cell_index(CellIterator cell)
+    {
+      while (cell->level() > 0)
+        cell = cell->parent();
+      return cell->index();
+    }
+
     /// A face of a coarse cell: cell index, face number, end points, centre.
     struct CoarseFace
     {
