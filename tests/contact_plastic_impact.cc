@@ -26,14 +26,7 @@ using dealii::Tensor;
 
 namespace
 {
-  Tensor<1, 2>
-  vec(const double a, const double b)
-  {
-    Tensor<1, 2> t;
-    t[0] = a;
-    t[1] = b;
-    return t;
-  }
+  using GrainShearTests::vec;
 
   bool
   close(const double a, const double b)

@@ -6,6 +6,7 @@
 
 #include <deal.II/base/logstream.h>
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/tensor.h>
 #include <deal.II/base/utilities.h>
 
 #include <cmath>
@@ -15,6 +16,16 @@
 
 namespace GrainShearTests
 {
+  /// The vector (a, b).
+  inline dealii::Tensor<1, 2>
+  vec(const double a, const double b)
+  {
+    dealii::Tensor<1, 2> t;
+    t[0] = a;
+    t[1] = b;
+    return t;
+  }
+
   inline std::ofstream &
   logfile()
   {
