@@ -16,6 +16,11 @@ namespace GrainShear
     {
       constexpr double infinity = std::numeric_limits<double>::infinity();
 
+      /// Gauss-Seidel iterations over the contacts per sweep at most (not a
+      /// physical parameter: they stop once no gap changes by more than
+      /// the penetration tolerance, usually after a few).
+      constexpr unsigned int max_iterations = 500;
+
       /// Projection parameters a hair outside [0, 1] still count as on the
       /// segment, so a node exactly above a master node is not lost to
       /// round-off between its two segments.
@@ -65,15 +70,16 @@ namespace GrainShear
                         "the correction, relative to Geometry/Stack/Element "
                         "size (dimensionless).",
                         Patterns::Double(0., 10.));
-      prm.add_parameter("Safety factor",
-                        safety_factor,
-                        "Cap on Solver/Time stepping/Safety factor while a "
-                        "contact interface is present (dimensionless): "
-                        "frictionless sliding over rough surfaces pumped "
-                        "energy into the mesh at 0.5 and much less at 0.3; "
-                        "at 0.2 the energy balance held to 2 % of E0 "
-                        "(doc/contact_kernel.md).",
-                        Patterns::Double(0.01, 1.));
+      prm.add_parameter("Debug log",
+                        debug_log,
+                        "Write every contact update of every step to "
+                        "contact_log.csv in the output directory: start-of-"
+                        "step gap g0 and predicted depth (um), the depth "
+                        "removed by position only (um), normal and "
+                        "tangential impulse (N s/m) and the work of the "
+                        "impulses (J/m). For diagnosing a contact; large "
+                        "files, slow.",
+                        Patterns::Bool());
       prm.leave_subsection();
       prm.leave_subsection();
     }
@@ -194,11 +200,7 @@ namespace GrainShear
       x.assign(n_local, Tensor<1, 2>());
       v.assign(n_local, Tensor<1, 2>());
       m.assign(n_local, 0.);
-      master_impulse.assign(n_local, Tensor<1, 2>());
-      master_mass.assign(n_local, 0.);
-      is_touched.assign(n_local, 0);
-      touched.clear();
-      touched.reserve(n_local);
+      shift.assign(n_local, Tensor<1, 2>());
       contacts.clear();
       contacts.reserve(max_nodes);
 
@@ -218,6 +220,7 @@ namespace GrainShear
       seg_n_keys.assign(max_segments, 0);
 
       result.velocity_increment.assign(n_local, Tensor<1, 2>());
+      result.position_increment.assign(n_local, Tensor<1, 2>());
       result.surfaces.resize(surfaces.size());
       for (unsigned int i = 0; i < surfaces.size(); ++i)
         result.surfaces[i].assign(surfaces[i].nodes.size(),
@@ -428,6 +431,10 @@ namespace GrainShear
                   contact.w_b    = 0.;
                   contact.normal = nv;
                   contact.depth  = depth;
+                  // The vertex's neighbours along the surface, for its
+                  // normal at the step's start.
+                  contact.before = beyond_end ? a[e] : a[f];
+                  contact.after  = beyond_end ? b[f] : b[e];
                 }
             }
         }
@@ -438,128 +445,155 @@ namespace GrainShear
     }
 
     void
-    ContactKernel::pass(const unsigned int slave_surface,
-                        const unsigned int master_surface,
-                        const double       dt,
-                        const bool         first_sweep,
-                        ContactResult     &result)
+    ContactKernel::search(const unsigned int slave_surface,
+                          const unsigned int master_surface,
+                          const double       dt)
     {
       if (seg_a[master_surface].empty())
         return; // a surface of one node is slave only
       build_hash(master_surface);
-      contacts.clear();
+      const unsigned int n_known = contacts.size();
       for (const unsigned int s : local[slave_surface])
         {
           if (position_in[master_surface][s] >= 0)
             continue; // a node of both surfaces is never its own slave
           Contact c;
-          if (find_contact(s, master_surface, c, nullptr))
-            contacts.push_back(c);
+          if (!find_contact(s, master_surface, c, nullptr))
+            continue;
+          bool known = false;
+          for (unsigned int k = 0; k < n_known && !known; ++k)
+            known = contacts[k].slave == s && contacts[k].a == c.a &&
+                    contacts[k].b == c.b;
+          if (known)
+            continue;
+          c.slave_surface  = slave_surface;
+          c.master_surface = master_surface;
+          start_geometry(c, dt);
+          contacts.push_back(c);
+        }
+    }
+
+    void
+    ContactKernel::start_geometry(Contact &c, const double dt) const
+    {
+      // Positions at the step's start, x^n = x̃ − Δt v (the corrections
+      // move x̃ and v together, so this is fixed through the sweeps); the
+      // gap there against the segment as it was, not as predicted: the
+      // predicted segment's rotation times the sliding is no depth.
+      const Tensor<1, 2> xs = x[c.slave] - dt * v[c.slave];
+      const Tensor<1, 2> xa = x[c.a] - dt * v[c.a];
+      c.start_w_b    = c.w_b;
+      c.start_normal = c.normal;
+      if (c.a == c.b)
+        {
+          // Vertex: the mean of its two segments' normals at the start.
+          const Tensor<1, 2> x0 = x[c.before] - dt * v[c.before];
+          const Tensor<1, 2> x1 = x[c.after] - dt * v[c.after];
+          Tensor<1, 2>       n  = outward_normal(c.master_surface,
+                                            minimum_image(xa - x0)) +
+                           outward_normal(c.master_surface,
+                                          minimum_image(x1 - xa));
+          if (n.norm() > 0.)
+            c.start_normal = n / n.norm();
+          c.start_gap = minimum_image(xs - xa) * c.start_normal;
+          return;
+        }
+      const Tensor<1, 2> xb = x[c.b] - dt * v[c.b];
+      const Tensor<1, 2> d  = minimum_image(xb - xa);
+      const Tensor<1, 2> r  = minimum_image(xs - xa);
+      c.start_w_b    = std::clamp((r * d) / d.norm_square(), 0., 1.);
+      c.start_normal = outward_normal(c.master_surface, d);
+      c.start_gap    = (r - c.start_w_b * d) * c.start_normal;
+    }
+
+    double
+    ContactKernel::resolve(Contact &c, const double dt)
+    {
+      const unsigned int s      = c.slave;
+      const bool         vertex = c.a == c.b;
+      // The predicted gap on the current state (other contacts may have
+      // moved the segment): the slave's distance to the segment's line.
+      Tensor<1, 2> r = minimum_image(x[s] - x[c.a]);
+      double       g;
+      if (vertex)
+        g = r * c.start_normal; // along the direction it is pushed in
+      else
+        {
+          const Tensor<1, 2> d = minimum_image(x[c.b] - x[c.a]);
+          c.w_b                = std::clamp((r * d) / d.norm_square(), 0., 1.);
+          c.w_a                = 1. - c.w_b;
+          c.normal             = outward_normal(c.master_surface, d);
+          g                    = (r - c.w_b * d) * c.normal;
+        }
+      // The impulse acts along the gap's gradient at the step's start, its
+      // size closing the predicted gap (SHAKE, Ryckaert et al. 1977): with
+      // the predicted segment instead, the impulse does work f Δs Δθ in
+      // every step a slave slides (Δs) along a segment that rotates (Δθ),
+      // of one sign for a slave that carries a dimple along
+      // (doc/contact_kernel.md, "Energy").
+      const Tensor<1, 2> n   = c.start_normal;
+      const double       w_b = vertex ? 0. : c.start_w_b;
+      const double       w_a = 1. - w_b;
+      Tensor<1, 2> t;
+      t[0] = n[1];
+      t[1] = -n[0];
+      const double K = 1. / m[s] + w_a * w_a / m[c.a] +
+                       (vertex ? 0. : w_b * w_b / m[c.b]);
+      // Push along the gradient: +P/m_s on the slave, −N_i P/m_i on the
+      // masters (Σ = 0: momentum and centre of mass are kept).
+      const auto push = [&](const Tensor<1, 2> &P, std::vector<Tensor<1, 2>> &y) {
+        y[s] += P / m[s];
+        y[c.a] -= w_a * P / m[c.a];
+        if (!vertex)
+          y[c.b] -= w_b * P / m[c.b];
+      };
+      const auto relative_velocity = [&]() {
+        return v[s] - w_a * v[c.a] - w_b * v[c.b];
+      };
+      if (!(g < 0.) && !(c.lambda_n > 0.))
+        return 0.;
+
+      // Depth already there at the step's start (g0 = g − Δt ġ < 0) goes
+      // by position only (Cirak & West 2005): no velocity kick for depth
+      // this step's motion did not make.
+      double positional = 0.;
+      if (g < 0. && c.start_gap < 0.)
+        {
+          positional           = std::min(-c.start_gap, -g);
+          c.start_gap += positional;
+          const Tensor<1, 2> P = (positional / K) * n;
+          push(P, x);
+          push(P, shift);
+          c.shift += positional;
+          g += positional;
         }
 
-      // Step 2: impulse with the master held fixed: p_n puts the slave on
-      // the segment, p_t stops the relative tangential velocity (Coulomb).
-      const double mu = prm.friction_coefficient;
-      for (Contact &c : contacts)
+      // Normal impulse to close the predicted gap, accumulated over the
+      // iterations and never tensile (projected Gauss-Seidel): a contact
+      // that other pushes have opened gives its impulse back, down to 0.
+      const double lambda_n = std::max(0., c.lambda_n - g / (dt * K));
+      const double d_n      = lambda_n - c.lambda_n;
+      c.lambda_n            = lambda_n;
+      Tensor<1, 2> impulse  = d_n * n;
+      const double mu       = prm.friction_coefficient;
+      if (mu > 0.)
         {
-          const unsigned int s = c.slave;
-          const Tensor<1, 2> n = c.normal;
-          Tensor<1, 2>       t;
-          t[0]             = n[1];
-          t[1]             = -n[0];
-          const double p_n = m[s] * c.depth / dt;
-          double       p_t = 0.;
-          c.slipping       = false;
-          if (mu > 0.)
-            {
-              const Tensor<1, 2> v_rel = v[s] - c.w_a * v[c.a] - c.w_b * v[c.b];
-              const double       p_stick = -m[s] * (v_rel * t);
-              if (std::abs(p_stick) <= mu * p_n)
-                p_t = p_stick;
-              else
-                {
-                  p_t        = std::copysign(mu * p_n, p_stick);
-                  c.slipping = true;
-                }
-            }
-          c.impulse = p_n * n + p_t * t;
-          c.active  = true;
+          // Coulomb: stop the relative tangential velocity (after the
+          // normal impulse), within |λ_t| ≤ μ λ_n.
+          // (The normal impulse along n leaves the tangential part alone.)
+          const double s_dot    = relative_velocity() * t;
+          const double lambda_t = std::clamp(c.lambda_t - s_dot / K,
+                                             -mu * lambda_n,
+                                             mu * lambda_n);
+          impulse += (lambda_t - c.lambda_t) * t;
+          c.lambda_t = lambda_t;
         }
-
-      // Steps 3 and 4 with release: the master nodes respond carrying the
-      // slave masses, the slaves follow; a slave whose total velocity change
-      // would point into the master (its neighbours' pushes drag the master
-      // away faster than its own penetration) would be pulled: it is
-      // released, and the response recomputed without it. Each round
-      // releases at least one contact, so this ends.
-      for (;;)
+      if (impulse.norm_square() > 0.)
         {
-          for (const Contact &c : contacts)
-            if (c.active)
-              for (const auto &[i, w] :
-                   {std::make_pair(c.a, c.w_a), std::make_pair(c.b, c.w_b)})
-                if (w > 0.)
-                  {
-                    master_impulse[i] -= w * c.impulse;
-                    master_mass[i] += w * m[c.slave];
-                    if (!is_touched[i])
-                      {
-                        is_touched[i] = 1;
-                        touched.push_back(i);
-                      }
-                  }
-          for (const unsigned int i : touched)
-            master_impulse[i] /= (m[i] + master_mass[i]); // now Δv_i
-          bool released = false;
-          for (Contact &c : contacts)
-            if (c.active)
-              {
-                c.dv = c.impulse / m[c.slave] + c.w_a * master_impulse[c.a] +
-                       c.w_b * master_impulse[c.b];
-                if (c.dv * c.normal < 0.)
-                  {
-                    c.active = false;
-                    released = true;
-                  }
-              }
-          if (!released)
-            break;
-          for (const unsigned int i : touched)
-            {
-              master_impulse[i] = Tensor<1, 2>();
-              master_mass[i]    = 0.;
-              is_touched[i]     = 0;
-            }
-          touched.clear();
+          push(impulse, v);
+          push(dt * impulse, x); // the predicted positions move with v
         }
-
-      unsigned int n_active = 0;
-      for (const Contact &c : contacts)
-        if (c.active)
-          {
-            ++n_active;
-            v[c.slave] += c.dv;
-            x[c.slave] += dt * c.dv;
-            auto &node =
-              result
-                .surfaces[slave_surface][position_in[slave_surface][c.slave]];
-            node.status |= ContactStatus::slave;
-            if (c.slipping)
-              node.status |= ContactStatus::slipping;
-          }
-      for (const unsigned int i : touched)
-        {
-          v[i] += master_impulse[i];
-          x[i] += dt * master_impulse[i];
-          result.surfaces[master_surface][position_in[master_surface][i]]
-            .status |= ContactStatus::master;
-          master_impulse[i] = Tensor<1, 2>();
-          master_mass[i]    = 0.;
-          is_touched[i]     = 0;
-        }
-      touched.clear();
-      if (first_sweep)
-        result.n_contacts += n_active;
+      return std::abs(d_n) * dt * K + positional;
     }
 
     double
@@ -627,6 +661,8 @@ namespace GrainShear
         for (auto &node : s)
           node = ContactNodeResult();
       result.n_contacts = 0;
+      result.log.clear();
+      std::fill(shift.begin(), shift.end(), Tensor<1, 2>());
 
       double shortest = infinity;
       for (unsigned int i = 0; i < surfaces.size(); ++i)
@@ -636,17 +672,32 @@ namespace GrainShear
                      minimum_image(x[seg_b[i][e]] - x[seg_a[i][e]]).norm());
       const double tolerance = prm.penetration_tolerance * shortest;
 
+      // Sweeps: search every pass (both directions if symmetric) for
+      // contacts not known yet, then Gauss-Seidel iterations over all of
+      // them until the gaps change by less than the tolerance.
       result.converged = pairs.empty();
       result.n_sweeps  = 0;
-      double left      = 0.;
+      contacts.clear();
+      double left = 0.;
       for (unsigned int sweep = 0; sweep < prm.max_sweeps && !pairs.empty();
            ++sweep)
         {
           for (const auto &pair : pairs)
             {
-              pass(pair.first, pair.second, dt, sweep == 0, result);
+              search(pair.first, pair.second, dt);
               if (prm.symmetric)
-                pass(pair.second, pair.first, dt, sweep == 0, result);
+                search(pair.second, pair.first, dt);
+            }
+          if (sweep == 0)
+            result.n_contacts = contacts.size();
+          for (unsigned int iteration = 0; iteration < max_iterations;
+               ++iteration)
+            {
+              double change = 0.;
+              for (Contact &c : contacts)
+                change = std::max(change, resolve(c, dt));
+              if (change <= tolerance)
+                break;
             }
           result.n_sweeps = sweep + 1;
           left            = measure(result);
@@ -657,6 +708,49 @@ namespace GrainShear
             }
         }
       result.max_penetration = left;
+      // Statuses of the contacts that act, and the log.
+      const double mu = prm.friction_coefficient;
+      for (const Contact &c : contacts)
+        {
+          if (!(c.lambda_n > 0.) && !(c.shift > 0.))
+            continue;
+          auto &node = result.surfaces[c.slave_surface]
+                                      [position_in[c.slave_surface][c.slave]];
+          node.status |= ContactStatus::slave;
+          if (mu > 0. && c.lambda_n > 0. &&
+              std::abs(c.lambda_t) >= mu * c.lambda_n * (1. - 1e-12))
+            node.status |= ContactStatus::slipping;
+          for (const auto &[i, w] :
+               {std::make_pair(c.a, c.w_a), std::make_pair(c.b, c.w_b)})
+            if (w > 0.)
+              result.surfaces[c.master_surface]
+                             [position_in[c.master_surface][i]]
+                .status |= ContactStatus::master;
+          if (prm.debug_log)
+            {
+              const double       w_b   = c.a == c.b ? 0. : c.start_w_b;
+              const Tensor<1, 2> v_rel = v[c.slave] - (1. - w_b) * v[c.a] -
+                                         w_b * v[c.b];
+              const Tensor<1, 2> &n = c.start_normal;
+              Tensor<1, 2>        t;
+              t[0] = n[1];
+              t[1] = -n[0];
+              result.log.push_back(
+                {result.n_sweeps,
+                 c.slave_surface,
+                 static_cast<unsigned int>(
+                   position_in[c.slave_surface][c.slave]),
+                 static_cast<unsigned int>(position_in[c.master_surface][c.a]),
+                 static_cast<unsigned int>(position_in[c.master_surface][c.b]),
+                 c.w_b,
+                 c.start_gap,
+                 c.depth,
+                 c.shift,
+                 c.lambda_n,
+                 c.lambda_t,
+                 c.lambda_n * (v_rel * n) + c.lambda_t * (v_rel * t)});
+            }
+        }
 
       // Velocity increments, forces and their components on the nodes'
       // outward normals (predicted configuration).
@@ -665,6 +759,7 @@ namespace GrainShear
         {
           const unsigned int id        = result.node_ids[l];
           result.velocity_increment[l] = v[l] - input.velocities[id];
+          result.position_increment[l] = shift[l];
           result.momentum_change += m[l] * result.velocity_increment[l];
         }
       for (unsigned int i = 0; i < surfaces.size(); ++i)

@@ -460,17 +460,20 @@ namespace GrainShear
       kernel_result = ContactResult();
       if (kernel_active)
         kernel.reinit(parameters, kernel_surfaces, pairs, period, kernel_result);
-      accumulated_work = 0.;
-      step_work        = 0.;
-      accumulated_jump = 0.;
-      step_jump        = 0.;
+      accumulated_work       = 0.;
+      step_work              = 0.;
+      accumulated_loss       = 0.;
+      accumulated_owned_loss = 0.;
+      unconverged_steps      = 0;
     }
 
     double
-    ContactInterfaces::correct(VectorType &u, VectorType &v, const double dt)
+    ContactInterfaces::correct(VectorType       &u,
+                               VectorType       &v,
+                               const VectorType &f,
+                               const double      dt)
     {
       step_work = 0.;
-      step_jump = 0.;
       u.update_ghost_values();
       v.update_ghost_values();
       if (!kernel_active)
@@ -495,32 +498,72 @@ namespace GrainShear
                       make_array_view(node_mass),
                       dt},
                      kernel_result);
+      if (!kernel_result.converged)
+        ++unconverged_steps;
 
       // Every rank applies the same increments to all its local entries
       // (owned and ghost): the ghosts stay equal to their owners' values.
+      // Energy (doc/contact_kernel.md, "Energy"): the work m Δv · v' on
+      // every member (the same sum on every rank), and the loss
+      // ½ m |Δv|² + ½ Δt f^n · Δv + f^n · Δs, whose force terms are summed
+      // over the owned members only (f holds owned values).
       const auto &ids = kernel_result.node_ids;
       for (unsigned int l = 0; l < ids.size(); ++l)
         {
           const Tensor<1, 2> &dv = kernel_result.velocity_increment[l];
-          if (dv[0] == 0. && dv[1] == 0.)
+          const Tensor<1, 2> &ds = kernel_result.position_increment[l];
+          if (dv.norm_square() == 0. && ds.norm_square() == 0.)
             continue;
           const unsigned int k = ids[l];
           for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
             {
-              double &vx = v.local_element(member_local_x[j]);
-              double &vy = v.local_element(member_local_y[j]);
-              const double mdv2 = member_mass[j] * dv.norm_square();
-              step_jump += member_mass[j] * (vx * dv[0] + vy * dv[1]) + 0.5 * mdv2;
+              const unsigned int ix = member_local_x[j], iy = member_local_y[j];
+              double &vx = v.local_element(ix);
+              double &vy = v.local_element(iy);
               vx += dv[0];
               vy += dv[1];
               step_work += member_mass[j] * (vx * dv[0] + vy * dv[1]);
-              u.local_element(member_local_x[j]) += dt * dv[0];
-              u.local_element(member_local_y[j]) += dt * dv[1];
+              accumulated_loss += 0.5 * member_mass[j] * dv.norm_square();
+              if (ix < f.locally_owned_size())
+                accumulated_owned_loss +=
+                  f.local_element(ix) * (0.5 * dt * dv[0] + ds[0]);
+              if (iy < f.locally_owned_size())
+                accumulated_owned_loss +=
+                  f.local_element(iy) * (0.5 * dt * dv[1] + ds[1]);
+              u.local_element(ix) += dt * dv[0] + ds[0];
+              u.local_element(iy) += dt * dv[1] + ds[1];
             }
         }
       accumulated_work += step_work;
-      accumulated_jump += step_jump;
       return kernel_result.max_penetration;
+    }
+
+    double
+    ContactInterfaces::loss(const MPI_Comm comm) const
+    {
+      return accumulated_loss + Utilities::MPI::sum(accumulated_owned_loss, comm);
+    }
+
+    void
+    ContactInterfaces::write_log(std::ostream      &out,
+                                 const unsigned int step,
+                                 const double       time) const
+    {
+      for (const auto &e : kernel_result.log)
+        {
+          const Surface *surface = nullptr;
+          for (const auto &t : surfaces)
+            if (t.kernel_index == int(e.slave_surface))
+              surface = &t;
+          const unsigned int k = surface->kernel.nodes[e.slave];
+          out << step << ',' << 1e6 * time << ',' << int(surface->boundary_id)
+              << ',' << 1e6 * node_reference[k][0] << ','
+              << 1e6 * node_position[k][0] << ',' << e.master_a << ','
+              << e.master_b << ',' << e.xi << ',' << 1e6 * e.start_gap << ','
+              << 1e6 * e.depth << ',' << 1e6 * e.shift << ','
+              << e.normal_impulse << ',' << e.tangential_impulse << ','
+              << e.work << ',' << e.n_sweeps << '\n';
+        }
     }
 
     std::vector<ContactInterfaces::InterfaceMeasures>

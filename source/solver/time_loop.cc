@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -194,32 +195,12 @@ namespace GrainShear
 
       // Stable time step: the smallest element transit time of the fastest
       // wave.
-      std::pair<double, unsigned int> local_min{
-        std::numeric_limits<double>::max(), 0};
+      wave_speed_of_cell.resize(n_owned);
       for (unsigned int c = 0; c < n_owned; ++c)
-        {
-          const double t = dofs.active_cells[c]->minimum_vertex_distance() /
-                           laws.law(law_of_cell[c]).max_wave_speed();
-          if (t < local_min.first)
-            local_min = {t, c};
-        }
-      const auto all = Utilities::MPI::all_gather(
-        comm,
-        std::make_tuple(
-          local_min.first,
-          n_owned ? dofs.active_cells[local_min.second]->center() : Point<2>(),
-          n_owned ? dofs.active_cells[local_min.second]->material_id() : 0u));
-      const auto best =
-        *std::min_element(all.begin(),
-                          all.end(),
-                          [](const auto &a, const auto &b) {
-                            return std::get<0>(a) < std::get<0>(b);
-                          });
-      stable_step.transit = std::get<0>(best);
-      stable_step.where   = std::get<1>(best);
-      stable_step.body    = std::get<2>(best);
-      stable_step.safety  = run_parameters.time_stepping.safety_factor;
-      stable_step.dt      = stable_step.safety * stable_step.transit;
+        wave_speed_of_cell[c] = laws.law(law_of_cell[c]).max_wave_speed();
+      stable_step        = smallest_transit_time(nullptr);
+      stable_step.safety = run_parameters.time_stepping.safety_factor;
+      stable_step.dt     = stable_step.safety * stable_step.transit;
       // The cohesive springs add to the highest frequency: with the bulk's
       // ω_b = 2/transit, Δt = safety · 2/√(ω_b² + ω_coh²).
       Physics::CohesiveForce::StiffnessLimit springs;
@@ -229,31 +210,18 @@ namespace GrainShear
             mass,
             1e-6 * run_parameters.polycrystal.element_size_um,
             run_parameters.cohesive.youngs_modulus);
-          const double omega_b = 2. / stable_step.transit;
+          cohesive_omega_squared = springs.omega_squared;
+          const double omega_b   = 2. / stable_step.transit;
           const double dt      = stable_step.safety * 2. /
                             std::sqrt(omega_b * omega_b + springs.omega_squared);
           if (dt < stable_step.dt)
             {
               stable_step.dt               = dt;
               stable_step.cohesive_limited = true;
+
               stable_step.where            = springs.where;
               stable_step.body             = Geometry::Body::specimen;
             }
-        }
-      // Contact caps the step on the transit time: frictionless sliding over
-      // rough surfaces pumps energy into the mesh at larger steps
-      // (doc/contact_kernel.md, "Time step with contact").
-      if (with_contact && run_parameters.contact.safety_factor *
-                              stable_step.transit <
-                            stable_step.dt)
-        {
-          stable_step.dt = run_parameters.contact.safety_factor *
-                           stable_step.transit;
-          stable_step.safety           = run_parameters.contact.safety_factor;
-          stable_step.contact_limited  = true;
-          stable_step.cohesive_limited = false;
-          stable_step.where            = std::get<1>(best);
-          stable_step.body             = std::get<2>(best);
         }
       // Explicit conduction must be stable with the same step; it nearly
       // always is by orders of magnitude (ρ c h² / k ≫ h / c_1).
@@ -264,6 +232,8 @@ namespace GrainShear
           stable_step.heat_limited = true;
         }
 
+      initial_time_step  = stable_step.dt;
+      reported_time_step = stable_step.dt;
       current_time  = 0;
       step          = 0;
       boundary_work = 0;
@@ -289,9 +259,7 @@ namespace GrainShear
             << " ns ("
             << (stable_step.cohesive_limited ?
                   "set by the cohesive springs, safety factor " :
-                  (stable_step.contact_limited ?
-                     "contact cap Physics/Contact/Safety factor " :
-                     "safety factor "))
+                  "safety factor ")
             << stable_step.safety << (stable_step.cohesive_limited ? "; " : " x ")
             << "smallest transit time " << 1e9 * stable_step.transit
             << " ns; limiting point in the "
@@ -318,6 +286,89 @@ namespace GrainShear
               << " interface(s), "
               << contact.n_nodes() << " surface nodes, friction coefficient "
               << run_parameters.contact.friction_coefficient << std::endl;
+    }
+
+    StableTimeStep
+    TimeLoop::smallest_transit_time(const VectorType *displacement) const
+    {
+      // Per owned cell: shortest distance between two of its vertices (edge
+      // or diagonal) over the fastest wave speed of its material; in the
+      // current configuration X + u when @p displacement is given.
+      std::pair<double, unsigned int> local_min{
+        std::numeric_limits<double>::max(), 0};
+      for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+        {
+          const auto &cell = dofs.active_cells[c];
+          double      h;
+          if (displacement == nullptr)
+            h = cell->minimum_vertex_distance();
+          else
+            {
+              Point<2> x[4];
+              for (unsigned int a = 0; a < 4; ++a)
+                for (unsigned int d = 0; d < 2; ++d)
+                  x[a][d] = cell->vertex(a)[d] +
+                            displacement->local_element(dofs.index(c, a, d));
+              h = std::numeric_limits<double>::max();
+              for (unsigned int a = 0; a < 4; ++a)
+                for (unsigned int b = a + 1; b < 4; ++b)
+                  h = std::min(h, x[a].distance(x[b]));
+            }
+          const double t = h / wave_speed_of_cell[c];
+          if (t < local_min.first)
+            local_min = {t, c};
+        }
+      const bool have = !dofs.active_cells.empty();
+      const auto all  = Utilities::MPI::all_gather(
+        comm,
+        std::make_tuple(
+          local_min.first,
+          have ? dofs.active_cells[local_min.second]->center() : Point<2>(),
+          have ? dofs.active_cells[local_min.second]->material_id() : 0u));
+      const auto best =
+        *std::min_element(all.begin(),
+                          all.end(),
+                          [](const auto &a, const auto &b) {
+                            return std::get<0>(a) < std::get<0>(b);
+                          });
+      StableTimeStep result;
+      result.transit = std::get<0>(best);
+      result.where   = std::get<1>(best);
+      result.body    = std::get<2>(best);
+      return result;
+    }
+
+    void
+    TimeLoop::update_time_step()
+    {
+      // The bulk limit in the current configuration (cells flattened or
+      // stretched since the start), with the cohesive springs as at setup
+      // and never above the setup step (nor the conduction limit in it).
+      u.update_ghost_values();
+      const StableTimeStep now = smallest_transit_time(&u);
+      const double omega_b = 2. / now.transit;
+      double       dt      = stable_step.safety * 2. /
+                  std::sqrt(omega_b * omega_b + cohesive_omega_squared);
+      dt = std::min(dt, initial_time_step);
+      // Changes below 5 % are left alone (the safety factor has that
+      // margin): elastic strains then never alter a run's steps.
+      if (std::abs(dt - stable_step.dt) <= 0.05 * stable_step.dt)
+        return;
+      stable_step.dt      = dt;
+      stable_step.transit = now.transit;
+      stable_step.where   = now.where;
+      stable_step.body    = now.body;
+      if (std::abs(dt - reported_time_step) > 0.1 * reported_time_step)
+        {
+          pcout << "Time step at t = " << std::setprecision(4)
+                << 1e6 * current_time << " us (step " << step
+                << "): " << 1e9 * dt << " ns (was " << 1e9 * reported_time_step
+                << " ns); smallest current transit time " << 1e9 * now.transit
+                << " ns in the " << Geometry::body_name(now.body)
+                << " cell at (" << 1e6 * now.where[0] << ", "
+                << 1e6 * now.where[1] << ") um (reference)" << std::endl;
+          reported_time_step = dt;
+        }
     }
 
     void
@@ -424,7 +475,9 @@ namespace GrainShear
       if (with_contact)
         {
           TimerOutput::Scope scope(timer, "Contact - search and correction");
-          contact.correct(u, v, dt);
+          contact.correct(u, v, f, dt);
+          if (contact_log)
+            contact.write_log(*contact_log, step + 1, current_time + dt);
           const double tolerance =
             run_parameters.contact.penetration_stop *
             1e-6 * run_parameters.stack.element_size_um;
@@ -584,7 +637,9 @@ namespace GrainShear
               m.friction_coefficient = measures[i].friction_coefficient;
               m.sliding              = measures[i].sliding;
             }
-          row.contact_work = contact.work();
+          row.contact_work              = contact.work();
+          row.contact_loss              = contact.loss(comm);
+          row.contact_unconverged_steps = contact.n_unconverged_steps();
           // A contact target interface: its traction is the contact's. The
           // contact's τ is the force on the specimen; the interface columns
           // are the specimen's traction on the target: the opposite.
@@ -597,8 +652,8 @@ namespace GrainShear
       row.energy_balance_error =
         row.kinetic_energy + row.stored_energy + row.cohesive_stored_energy +
         row.plastic_work + row.cohesive_dissipated_energy +
-        row.grain_boundary_friction_work - initial_energy - row.boundary_work -
-        row.contact_work;
+        row.grain_boundary_friction_work + row.contact_loss - initial_energy -
+        row.boundary_work - row.contact_work;
       for (unsigned int b = 0; b < 3; ++b)
         {
           row.max_temperature[b]         = maxima[b];
@@ -687,14 +742,15 @@ namespace GrainShear
     }
 
     void
-    TimeLoop::check_stability()
+    TimeLoop::check_stability(const bool with_history_row)
     {
-      const Output::HistoryRow &row = history_rows.back();
       u.update_ghost_values();
       const auto local_J   = bulk.min_jacobian(u);
       const bool bad_local = !(local_J.first > 0);
       const bool finite =
-        std::isfinite(row.kinetic_energy) && std::isfinite(row.stored_energy);
+        !with_history_row ||
+        (std::isfinite(history_rows.back().kinetic_energy) &&
+         std::isfinite(history_rows.back().stored_energy));
       const double worst_J =
         Utilities::MPI::min(bad_local ? -1. : local_J.first, comm);
       if (finite && worst_J > 0)
@@ -750,6 +806,16 @@ namespace GrainShear
       const double field_dt     = 1e-6 * out_prm.field_interval_us;
       double       next_history = 0, next_field = 0, last_field = -1;
       const double eps = 1e-3 * stable_step.dt;
+      const unsigned int step_interval =
+        run_parameters.time_stepping.stable_step_interval;
+      if (with_contact && run_parameters.contact.debug_log &&
+          Utilities::MPI::this_mpi_process(comm) == 0)
+        {
+          contact_log = std::make_unique<std::ofstream>(
+            out_prm.directory + "/contact_log.csv");
+          *contact_log << Physics::ContactInterfaces::log_header << '\n'
+                       << std::setprecision(8);
+        }
 
       pcout << "Running to t = " << 1e6 * end_time << " us (about "
             << static_cast<unsigned long>(std::ceil(end_time / stable_step.dt))
@@ -762,7 +828,7 @@ namespace GrainShear
               history_rows.push_back(measure());
               history.write(history_rows.back());
               next_history += history_dt;
-              check_stability();
+              check_stability(true);
             }
           if (current_time >= next_field - eps)
             {
@@ -776,6 +842,11 @@ namespace GrainShear
             break;
           advance();
           progress.update(current_time, step);
+          if (step_interval > 0 && step % step_interval == 0)
+            {
+              check_stability(false);
+              update_time_step();
+            }
         }
       if (last_field != current_time)
         write_fields();

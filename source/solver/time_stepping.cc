@@ -28,6 +28,17 @@ namespace GrainShear
                         "Stop after this many steps even before the end time "
                         "(0: no limit).",
                         Patterns::Integer(0));
+      prm.add_parameter(
+        "Stable step interval",
+        stable_step_interval,
+        "Every this many steps, the stable step is evaluated again in the "
+        "current configuration (shortest distance between the deformed "
+        "vertices of a cell over its material's reference wave speed, "
+        "cohesive springs as at the start), never above the first step, "
+        "and the run stops if an element has inverted (det F <= 0). A "
+        "change of more than 10 % is printed. 0: the reference mesh's step "
+        "throughout.",
+        Patterns::Integer(0));
       prm.leave_subsection();
       prm.leave_subsection();
     }

@@ -45,6 +45,12 @@ namespace GrainShear
       /// Work of the contact impulses, accumulated (J/m): ≈ 0 for
       /// frictionless contact, −(friction dissipation) with Coulomb μ.
       double contact_work = 0;
+      /// Energy lost in the contact corrections beyond their work (J/m):
+      /// the perfectly plastic impact of node pairs meeting, ≥ 0
+      /// (doc/contact_kernel.md, "Energy").
+      double contact_loss = 0;
+      /// Steps whose contact sweeps left a penetration above the tolerance.
+      unsigned int contact_unconverged_steps = 0;
       /// Per contact interface (0: target-specimen, 1: specimen-flyer), zero
       /// for a bonded one (Sec. 3.1, Fig. 8).
       struct ContactMeasures
@@ -56,8 +62,8 @@ namespace GrainShear
         double sliding              = 0; ///< relative x displacement (m)
       };
       ContactMeasures contact[2];
-      /// E_kin + E_stored + ψ_coh + W_plastic + D_coh + W_friction − E_0 −
-      /// W_boundary − W_contact (J/m)
+      /// E_kin + E_stored + ψ_coh + W_plastic + D_coh + W_friction +
+      /// L_contact − E_0 − W_boundary − W_contact (J/m)
       double energy_balance_error = 0;
       /// Per body (target, specimen, flyer): largest nodal temperature (K)
       /// and largest equivalent plastic strain rate at a point (1/s).

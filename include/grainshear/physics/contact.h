@@ -37,11 +37,10 @@ namespace GrainShear
       /// Penetration left after the correction, relative to the element
       /// size at the surfaces, at which the solver stops the run.
       double penetration_stop = 0.1;
-      /// Largest safety factor of the time step (on the smallest transit
-      /// time) while contact interfaces are present: sliding over rough
-      /// surfaces creates energy at larger steps (measured; see
-      /// doc/contact_kernel.md).
-      double safety_factor = 0.2;
+      /// Record every contact of every pass (start-of-step gap, depth,
+      /// impulses, their work) in ContactResult::log; a debugging aid, off
+      /// by default (it allocates while the run goes).
+      bool debug_log = false;
 
       /// Declare the entries in "Physics/Contact", bound to the members.
       void
@@ -134,6 +133,10 @@ namespace GrainShear
       std::vector<unsigned int> node_ids;
       /// Δv per entry of node_ids: add to v^(n+½), and Δt Δv to u^(n+1).
       std::vector<dealii::Tensor<1, 2>> velocity_increment;
+      /// Position-only correction per entry of node_ids (m): add to u^(n+1)
+      /// besides Δt Δv; it removes penetration that was already there at
+      /// the start of the step, without a velocity kick.
+      std::vector<dealii::Tensor<1, 2>> position_increment;
       /// Per surface, per node of the surface.
       std::vector<std::vector<ContactNodeResult>> surfaces;
       /// Largest penetration left (m, ≥ 0) and where.
@@ -146,6 +149,26 @@ namespace GrainShear
       dealii::Tensor<1, 2> momentum_change;
       /// Slave contacts found in the first sweep.
       unsigned int n_contacts = 0;
+
+      /// One contact update (ContactParameters::debug_log).
+      struct LogEntry
+      {
+        unsigned int n_sweeps;      ///< sweeps the step took
+        unsigned int slave_surface; ///< surface of the slave node
+        unsigned int slave;         ///< slave: position in its surface
+        unsigned int master_a, master_b; ///< master nodes (surface positions)
+        double       xi;            ///< N_b, where the slave projects
+        double       start_gap;     ///< g0: gap at the step's start (m)
+        double       depth;         ///< predicted depth δ (m)
+        double       shift;         ///< depth removed by position only (m)
+        double       normal_impulse;     ///< λ_n ≥ 0 (N s/m)
+        double       tangential_impulse; ///< λ_t (N s/m)
+        /// λ_n ġ' + λ_t ṡ': impulse times the relative velocity after the
+        /// correction, i.e. force × displacement in the step (J/m).
+        double work;
+      };
+      /// Filled only with ContactParameters::debug_log, cleared each step.
+      std::vector<LogEntry> log;
     };
 
     /**
@@ -155,27 +178,34 @@ namespace GrainShear
      * state:
      *  1. search: every slave node s finds the master segment (a, b) it
      *     penetrates, with weights N_a = 1 − ξ, N_b = ξ, outward normal n,
-     *     depth δ > 0 (or a master vertex, for nodes in the wedge behind a
-     *     corner), by a spatial hash of all segments rebuilt every pass, so
-     *     a node may have slid any distance; in x with the minimum-image
-     *     convention when the period L > 0;
-     *  2. impulse with the master held fixed: p_n = m_s δ / Δt puts s on the
-     *     segment; p_t = −m_s v_t stops the relative tangential velocity
-     *     v_t, limited to |p_t| ≤ μ p_n (Coulomb); P_s = p_n n + p_t t;
-     *  3. master response: master node i receives −Σ_s N_i P_s and carries
-     *     the slave masses Σ_s N_i m_s: Δv_i = −Σ_s N_i P_s / (m_i + Σ_s N_i
-     *     m_s);
-     *  4. the slaves follow: Δv_s = P_s / m_s + Σ_i N_i Δv_i.
-     * Σ m Δv = 0 exactly (Σ_i N_i = 1), every slave ends exactly on its
-     * moved segment (frictionless; with friction up to the segment's
-     * rotation, second order), and only penetrating nodes get an impulse,
-     * always compressive, so separating surfaces release (no adhesion).
-     * Symmetric: the second pass swaps slave and master; the sweep (one or
-     * two passes) is repeated while a node penetrates by more than the
-     * tolerance, up to max_sweeps; the penetration left is returned.
+     *     predicted depth δ > 0 (or a master vertex, for nodes in the wedge
+     *     behind a corner), by a spatial hash of all segments rebuilt every
+     *     pass, so a node may have slid any distance; in x with the
+     *     minimum-image convention when the period L > 0;
+     *  2. the contacts are then corrected one after the other (Gauss–
+     *     Seidel), each on the current state, along the gradient of its gap
+     *     g = (x_s − N_a x_a − N_b x_b)·n: the slave gets +Λ n / m_s, master
+     *     node i gets −N_i Λ n / m_i, with the effective inverse mass
+     *     K = 1/m_s + Σ N_i²/m_i (work-conjugate to g, momentum-exact);
+     *  3. the predicted depth δ = −g splits into the part the step's motion
+     *     made, removed by a velocity impulse that at most stops the
+     *     approach, and the part that was there at the step's start
+     *     (g0 = g − Δt ġ < 0: a contact released earlier, a facet switch,
+     *     tolerance), removed by a position-only shift (Cirak & West 2005,
+     *     decomposition contact response): the relative normal velocity
+     *     after the impulse is −max(g0, 0)/Δt ≤ 0, so a frictionless
+     *     impulse never does positive work and never raises the kinetic
+     *     energy;
+     *  4. Coulomb friction: a tangential impulse along t = (n_y, −n_x) that
+     *     stops the relative tangential velocity, limited to μ Λ_n.
+     * Contacts whose gap is open when their turn comes get nothing (release,
+     * no adhesion). Symmetric: the second pass swaps slave and master; the
+     * sweep (one or two passes) is repeated while a node penetrates by more
+     * than the tolerance, up to max_sweeps; the penetration left is
+     * returned.
      *
      * No mesh and no MPI: the caller gathers the surface nodes (DESIGN.md
-     * section 3). After reinit() nothing is allocated.
+     * section 3). After reinit() nothing is allocated (unless debug_log).
      */
     class ContactKernel
     {
@@ -197,19 +227,41 @@ namespace GrainShear
       correct(const ContactInput &input, ContactResult &result);
 
     private:
-      /// One contact of a slave node with a master segment or vertex.
+      /// One contact of a slave node with a master segment or vertex,
+      /// kept for the whole step once found.
       struct Contact
       {
         unsigned int         slave;    ///< local slave node
         unsigned int         a, b;     ///< local master nodes (a == b: vertex)
         double               w_a, w_b; ///< N_a, N_b
         dealii::Tensor<1, 2> normal;   ///< master outward normal n
-        double               depth;    ///< δ > 0
-        dealii::Tensor<1, 2> impulse;  ///< P_s of step 2
-        dealii::Tensor<1, 2> dv;       ///< Δv_s of step 4
-        bool                 slipping = false; ///< |p_t| = μ p_n
-        bool                 active   = true;  ///< not released
+        double               depth;    ///< δ > 0 when found
+        unsigned int         before = 0, after = 0; ///< vertex: neighbours
+        unsigned int         slave_surface = 0, master_surface = 0;
+        double               lambda_n = 0.; ///< accumulated normal impulse
+        double               lambda_t = 0.; ///< accumulated tangential one
+        double               shift    = 0.; ///< depth removed by position
+        double               start_gap = 0.; ///< g0 when found (m)
+        double               start_w_b = 0.; ///< N_b at the step's start
+        dealii::Tensor<1, 2> start_normal;   ///< n at the step's start
       };
+
+      /// Steps 2-4 of the class documentation for one contact, on the
+      /// current state: returns the change of its gap (m).
+      double
+      resolve(Contact &contact, const double dt);
+
+      /// The contact's segment at the step's start (positions x̃ − Δt v):
+      /// the slave's gap to it, its weight N_b and normal there.
+      void
+      start_geometry(Contact &contact, const double dt) const;
+
+      /// Add the contacts of slave surface @p slave against surface
+      /// @p master that are not in the list yet.
+      void
+      search(const unsigned int slave,
+             const unsigned int master,
+             const double       dt);
 
       /// Spatial hash of the segments of surface @p master (current x).
       void
@@ -226,14 +278,6 @@ namespace GrainShear
                    const unsigned int master,
                    Contact           &contact,
                    double            *gap) const;
-
-      /// One pass, slave surface against master surface.
-      void
-      pass(const unsigned int slave_surface,
-           const unsigned int master_surface,
-           const double       dt,
-           const bool         first_sweep,
-           ContactResult     &result);
 
       /// Largest penetration of the enforced slave sides; fills the gaps.
       double
@@ -263,10 +307,8 @@ namespace GrainShear
       // Working state per local node, reused every step.
       std::vector<dealii::Tensor<1, 2>> x, v;
       std::vector<double>               m;
-      std::vector<dealii::Tensor<1, 2>> master_impulse;
-      std::vector<double>               master_mass;
-      std::vector<unsigned int>         touched;
-      std::vector<std::uint8_t>         is_touched;
+      /// Position-only shifts of this step per local node.
+      std::vector<dealii::Tensor<1, 2>> shift;
       std::vector<Contact>              contacts;
 
       // Spatial hash of one master surface's segments.

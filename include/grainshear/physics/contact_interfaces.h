@@ -7,6 +7,7 @@
 #include <grainshear/physics/dof_tables.h>
 
 #include <array>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -113,13 +114,51 @@ namespace GrainShear
       /**
        * One contact correction (collective: updates the ghosts of @p u and
        * @p v). On entry the owned entries of @p u = u^n + Δt v^{n+½} and
-       * @p v = v^{n+½} are the contact-free prediction; on return Δv is
-       * added to v and Δt Δv to u on all local entries (owned and ghost), so
-       * both vectors are ghost-consistent. Returns the largest penetration
-       * left (m).
+       * @p v = v^{n+½} are the contact-free prediction and @p f holds the
+       * owned forces f^n of the predictor (for the energy terms); on return
+       * Δv is added to v and Δt Δv plus the position-only correction Δs to
+       * u on all local entries (owned and ghost), so both vectors are
+       * ghost-consistent. Returns the largest penetration left (m).
        */
       double
-      correct(VectorType &u, VectorType &v, const double dt);
+      correct(VectorType &u, VectorType &v, const VectorType &f, const double dt);
+
+      /**
+       * Energy the corrections removed beyond the work of their forces,
+       * accumulated since reinit() (J/m; collective): Σ ½ m |Δv|² +
+       * ½ Δt f^n · Δv + f^n · Δs. With work() it is the whole change of the
+       * full-step energy the corrections cause (velocity Verlet, to the
+       * order of the scheme): ΔE = work − loss. It is the perfectly
+       * plastic impact of node pairs meeting (¼ m v² for two equal nodes),
+       * nothing in persistent contact, and the energy of the position-only
+       * corrections (doc/contact_kernel.md, "Energy").
+       */
+      double
+      loss(const MPI_Comm comm) const;
+
+      /// Steps whose sweeps ended with a penetration above the tolerance,
+      /// since reinit().
+      unsigned int
+      n_unconverged_steps() const
+      {
+        return unconverged_steps;
+      }
+
+      /**
+       * With Physics/Contact/Debug log: one CSV line per contact of the
+       * last correct() (step, time (us), boundary id and reference and
+       * current x (um) of the slave, master nodes, xi, start gap, depth and
+       * position-only shift (um), normal and tangential impulse (N s/m),
+       * work (J/m), sweeps).
+       */
+      void
+      write_log(std::ostream &out, const unsigned int step, const double time) const;
+
+      /// Header of write_log()'s lines.
+      static constexpr const char *log_header =
+        "step,time_us,surface,slave_x_ref_um,slave_x_um,master_a,master_b,xi,"
+        "start_gap_um,depth_um,shift_um,normal_impulse,tangential_impulse,"
+        "work_J_per_m,sweeps";
 
       /// Per interface, from the last correct(); @p u must have current
       /// ghost values (it has right after correct()).
@@ -178,22 +217,6 @@ namespace GrainShear
         return step_work;
       }
 
-      /**
-       * Jump of the half-step kinetic energy at the corrections, accumulated:
-       * Σ m ((v + Δv)² − v²) / 2 = work() − Σ m |Δv|² / 2. At a first impact
-       * its difference to work() is the plastic-impact loss, but in
-       * persistent contact it also collects the relative velocity the two
-       * half kicks of the bulk forces give the two sides every step (O(Δt)
-       * per unit time): it is NOT the loss of the full-step energy balance
-       * (test contact_interfaces_impact: −0.36 E0 here, while the full-step
-       * energy changes by −0.006 E0). For diagnostics only.
-       */
-      double
-      kinetic_energy_jump() const
-      {
-        return accumulated_jump;
-      }
-
       /// Number of kernel nodes (all surfaces) and of surface DoF members.
       unsigned int
       n_nodes() const
@@ -246,7 +269,9 @@ namespace GrainShear
       ContactResult              kernel_result;
       bool                       kernel_active = false;
       double                     accumulated_work = 0., step_work = 0.;
-      double                     accumulated_jump = 0., step_jump = 0.;
+      /// loss(): the part every rank sums alike, and its owned-DoF part.
+      double                     accumulated_loss = 0., accumulated_owned_loss = 0.;
+      unsigned int               unconverged_steps = 0;
     };
   } // namespace Physics
 } // namespace GrainShear

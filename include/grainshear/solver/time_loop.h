@@ -17,6 +17,7 @@
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/solver/time_stepping.h>
 
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -169,8 +170,19 @@ namespace GrainShear
       /// tables are built. Before any vector is initialized.
       void
       setup_couplings(const std::vector<unsigned int> &grain_of_coarse);
+      /// Stop (SimulationUnstable, after writing the fields) on an inverted
+      /// element (det F <= 0 at a point) or, with @p with_history_row, a
+      /// non-finite energy in the last history row.
       void
-      check_stability();
+      check_stability(const bool with_history_row);
+      /// The smallest element transit time h / c_max over all ranks, with
+      /// its cell; in the current configuration X + u if @p displacement.
+      StableTimeStep
+      smallest_transit_time(const VectorType *displacement) const;
+      /// Re-evaluate Δt from the current configuration (every Solver/Time
+      /// stepping/Stable step interval steps); prints changes above 10 %.
+      void
+      update_time_step();
       void
       write_fields();
       std::vector<Output::CellField>
@@ -219,6 +231,11 @@ namespace GrainShear
       std::vector<std::string> mesh_report; ///< what the mesh builder said
 
       StableTimeStep stable_step;
+      std::vector<double> wave_speed_of_cell; ///< c_max per owned cell (m/s)
+      double initial_time_step  = 0; ///< Δt of the reference mesh (s)
+      double reported_time_step = 0; ///< Δt last printed (s)
+      double cohesive_omega_squared = 0; ///< ω² of the stiffest spring
+      std::unique_ptr<std::ofstream> contact_log; ///< Physics/Contact/Debug log
       double         current_time  = 0;
       unsigned int   step          = 0;
       double         stored_energy = 0; ///< local, of the last force evaluation

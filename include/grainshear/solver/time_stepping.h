@@ -14,6 +14,9 @@ namespace GrainShear
       double       end_time_us   = 1.;  ///< simulated time (µs)
       double       safety_factor = 0.5; ///< Δt = safety · min(h / c)
       unsigned int max_steps     = 0;   ///< 0: no limit
+      /// Steps between re-evaluations of Δt in the current configuration
+      /// (0: the reference mesh's Δt throughout).
+      unsigned int stable_step_interval = 10;
 
       void
       declare(dealii::ParameterHandler &prm);
@@ -27,7 +30,6 @@ namespace GrainShear
       dealii::Point<2> where;       ///< centre of the limiting cell (m)
       unsigned int     body = 0;    ///< its body id
       double safety = 0;            ///< the safety factor used
-      bool contact_limited  = false; ///< safety factor capped for contact
       bool cohesive_limited = false; ///< Δt lowered by the cohesive springs
       bool heat_limited = false;    ///< Δt set by explicit conduction instead
     };
