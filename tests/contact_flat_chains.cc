@@ -110,7 +110,8 @@ namespace
       {
         bool uniform = true;
         for (const auto &vi : v_new)
-          uniform = uniform && std::abs(vi[1] + 10. / 3.) <= 1e-12;
+          // (to the Gauss-Seidel convergence of the kernel's iterations)
+          uniform = uniform && std::abs(vi[1] + 10. / 3.) <= 1e-6;
         deallog << name << ": mean v_y = " << total[1] / mass
                 << " m/s (analytic -10/3), x velocities unchanged"
                 << (aligned ? ": " : " to 1 % of the normal change: ")

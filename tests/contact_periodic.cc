@@ -2,11 +2,13 @@
 // A flat periodic master chain, nodes at x = 0, 1, ..., 9 um (mass 1), L =
 // 10 um, so its last segment joins node 9 to node 0 across x = L = 0. A
 // slave node (mass 1) penetrating by delta = v dt = 10 nm (v = 10 m/s,
-// dt = 1 ns) at xi along a segment gets P = m delta / dt = 10 N s/m; the
-// segment nodes respond with dv = -N P / (1 + N): for N = 1/4, -2 m/s, for
-// N = 3/4, -30/7 = -4.285714 m/s.
+// dt = 1 ns) at xi along a segment gets the impulse lambda along the gap's
+// gradient that closes the gap: lambda = (delta / dt) / K with K = 1/m_s +
+// N_a^2/m_a + N_b^2/m_b = 1 + 1/16 + 9/16 = 13/8, lambda = 80/13; the
+// segment nodes get dv = -N lambda / m: for N = 1/4, -20/13 = -1.538462
+// m/s, for N = 3/4, -60/13 = -4.615385 m/s.
 // (a) Slave at x = L - 0.25 um: the seam segment, xi = 3/4: nodes 9 (N =
-// 1/4, dv = -2) and 0 (N = 3/4, dv = -4.285714). (b) The same after the
+// 1/4, dv = -1.538462) and 0 (N = 3/4, dv = -4.615385). (b) The same after the
 // slave slid two more widths (x = 3L - 0.25 um) and (c) with the whole
 // master chain slid by -2L: the same nodes and values. (d) Slave at x =
 // 0.25 um: segment (0, 1), nodes 0 (N = 3/4) and 1 (N = 1/4). (e) Large

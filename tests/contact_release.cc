@@ -8,18 +8,15 @@
 // predicted 8 nm above: no force.
 // (c) Two slaves on the segment: A (mass 10, at xi = 0.1, predicted 0.1 um
 // deep, v_y = -100 m/s) and B (mass 1e-3, at xi = 0.9, 1e-4 um deep,
-// v_y = -0.1 m/s). With both, the master nodes would get dv_a = -(0.9 *
-// 1000 + 0.1 * 1e-4) / (1 + 9 + 1e-4) = -89.9991 and dv_b = -(100 + 0.9e-4)
-// / (1 + 1 + 9e-4) = -49.9776 m/s, and B's velocity change along n would
-// be P_B / m_B + 0.1 dv_a + 0.9 dv_b = 0.1 - 9.0 - 44.98 = -53.88 m/s < 0
-// (P_B / m_B = delta_B / dt = 0.1 m/s): B would be pulled into the master,
-// so it is released and the response is
-// recomputed with A alone: dv_a = -900 / 10 = -90, dv_b = -100 / 2 = -50,
-// A: dv = 1000 / 10 + 0.9 (-90) + 0.1 (-50) = 14, so v_A = -86 m/s, v_a =
-// -90, v_b = -50 m/s, B keeps v_B = -0.1 m/s (no force, no status) and
-// lies above the moved segment (gap > 0: the segment under B moved down by
-// dt * 54 m/s = 54 nm, B was 0.1 nm deep), A lies on it; the momentum
-// change 10 * 14 - 90 - 50 = 0.
+// v_y = -0.1 m/s). A alone closes its gap with the impulse lambda = (delta /
+// dt) / K, K = 1/10 + 0.9^2 + 0.1^2 = 0.92, lambda = 100 / 0.92 =
+// 108.6957 N s/m: v_A = -100 + lambda / 10 = -89.13043, v_a = -0.9 lambda =
+// -97.82609, v_b = -0.1 lambda = -10.86957 m/s. The segment under B then
+// moved down by dt (0.1 * 97.83 + 0.9 * 10.87) = 19.6 nm, far more than B's
+// 0.1 nm: B's gap is open when its turn comes, so it gets nothing (no
+// adhesion): B keeps v_B = -0.1 m/s, no force, no status, above the moved
+// segment; A lies on it; the momentum change 10 * 10.86957 - 97.82609 -
+// 10.86957 = 0.
 #include <grainshear/physics/contact.h>
 
 #include <cmath>

@@ -17,9 +17,12 @@ namespace GrainShear
       constexpr double infinity = std::numeric_limits<double>::infinity();
 
       /// Gauss-Seidel iterations over the contacts per sweep at most (not a
-      /// physical parameter: they stop once no gap changes by more than
-      /// the penetration tolerance, usually after a few).
+      /// physical parameter: a cap; they stop on iteration_tolerance).
       constexpr unsigned int max_iterations = 500;
+      /// They stop when no gap changes by more than this share of the
+      /// penetration tolerance (the velocities then agree with the exact
+      /// solution of the contacts to about that share of tolerance / Δt).
+      constexpr double iteration_tolerance = 1e-3;
 
       /// Projection parameters a hair outside [0, 1] still count as on the
       /// segment, so a node exactly above a master node is not lost to
@@ -575,6 +578,7 @@ namespace GrainShear
       const double d_n      = lambda_n - c.lambda_n;
       c.lambda_n            = lambda_n;
       Tensor<1, 2> impulse  = d_n * n;
+      double       d_t      = 0.;
       const double mu       = prm.friction_coefficient;
       if (mu > 0.)
         {
@@ -586,6 +590,7 @@ namespace GrainShear
                                              -mu * lambda_n,
                                              mu * lambda_n);
           impulse += (lambda_t - c.lambda_t) * t;
+          d_t        = std::abs(lambda_t - c.lambda_t);
           c.lambda_t = lambda_t;
         }
       if (impulse.norm_square() > 0.)
@@ -593,7 +598,7 @@ namespace GrainShear
           push(impulse, v);
           push(dt * impulse, x); // the predicted positions move with v
         }
-      return std::abs(d_n) * dt * K + positional;
+      return (std::abs(d_n) + d_t) * dt * K + positional;
     }
 
     double
@@ -696,7 +701,7 @@ namespace GrainShear
               double change = 0.;
               for (Contact &c : contacts)
                 change = std::max(change, resolve(c, dt));
-              if (change <= tolerance)
+              if (change <= iteration_tolerance * tolerance)
                 break;
             }
           result.n_sweeps = sweep + 1;
