@@ -7,7 +7,9 @@
 // zero to round-off (|sum m dv| <= 1e-13 of the impact momentum), every
 // node's contact force is compressive or zero.
 // (a) Aligned flat chains, nodes every 1 um: each top node sits on a bottom
-// node, so each pair is a plastic impact of masses 1 and 2: both get
+// node at t^n (predicted 3 nm further, v_x dt: the kernel pushes along the
+// gap's gradient at the step's start), so each pair is a plastic impact of
+// masses 1 and 2: both get
 // v_y = -10/3 = -3.333333 m/s; x velocities unchanged (3 and 0: the
 // normals are exactly vertical, no tangential impulse).
 // (b) Non-matching flat chains: top nodes every 0.625 um shifted by 0.1 um
@@ -95,7 +97,7 @@ namespace
     for (unsigned int i = 0; i < x.size(); ++i)
       dvy_max = std::max(dvy_max, std::abs(v_new[i][1] - v[i][1]));
     for (unsigned int i = 0; i < x.size(); ++i)
-      x_unchanged = x_unchanged && (aligned ? v_new[i][0] == v[i][0] :
+      x_unchanged = x_unchanged && (aligned ? std::abs(v_new[i][0] - v[i][0]) <= 1e-9 :
                                               std::abs(v_new[i][0] - v[i][0]) <=
                                                 0.01 * dvy_max);
     for (const auto &s : result.surfaces)
@@ -110,8 +112,9 @@ namespace
       {
         bool uniform = true;
         for (const auto &vi : v_new)
-          // (to the Gauss-Seidel convergence of the kernel's iterations)
-          uniform = uniform && std::abs(vi[1] + 10. / 3.) <= 1e-6;
+          // (to the Gauss-Seidel convergence of the kernel's iterations:
+          // gaps to 1e-3 of the tolerance, velocities to about 1e-6 m/s)
+          uniform = uniform && std::abs(vi[1] + 10. / 3.) <= 1e-9;
         deallog << name << ": mean v_y = " << total[1] / mass
                 << " m/s (analytic -10/3), x velocities unchanged"
                 << (aligned ? ": " : " to 1 % of the normal change: ")
@@ -127,7 +130,7 @@ int
 main()
 {
   GrainShearTests::initlog(7);
-  press("(a) aligned flat", 10, 0., 0., true);
+  press("(a) aligned flat", 10, 3. * 1e-9, 0., true);
   press("(b) non-matching flat", 16, 0.1e-6, 0., false);
   press("(c) non-matching rough", 16, 0.1e-6, 0.2e-6, false);
   deallog << "OK" << std::endl;

@@ -9,11 +9,9 @@
 // slave is (2/3) P, on each master node -(2/3) P (momentum conserved), so
 // the ratio of tangential to normal force is |p_t| / p_n, and v_y = -10 +
 // (2/3) 10 = -10/3 for all.
-// The kernel solves the contacts of both passes (each chain slave of the
-// other) together by Gauss-Seidel iterations, which converge to the
-// values above only up to their stopping rule: velocities and force
-// ratios are checked to 1e-4 relative (the two-pass contacts are
-// redundant, and with friction their split converges slowly).
+// The kernel's Gauss-Seidel iterations converge to these values up to
+// their stopping rule: velocities and force ratios are checked to 1e-7
+// relative.
 // mu is read from a "Physics/Contact" parameter string.
 // (a) mu = 0, v_t = 50: p_t = 0: no tangential force, slave v_x = 50,
 // master v_x = 0 (to 1e-12 m/s: round-off in the depths tilts the
@@ -44,7 +42,7 @@ namespace
   bool
   close(const double a, const double b)
   {
-    return std::abs(a - b) <= 1e-4 * std::max(1., std::abs(b));
+    return std::abs(a - b) <= 1e-7 * std::max(1., std::abs(b));
   }
 
   /// The contact parameters with mu as read from a parameter file.

@@ -212,7 +212,7 @@ main(int argc, char **argv)
           v.local_element(i) += 0.5 * dt * a.local_element(i);
           u.local_element(i) += dt * v.local_element(i);
         }
-      contact.correct(u, v, dt);
+      contact.correct(u, v, f, dt);
       accelerations();
       for (unsigned int i = 0; i < n_owned; ++i)
         v.local_element(i) += 0.5 * dt * a.local_element(i);
@@ -267,6 +267,6 @@ main(int argc, char **argv)
               << worst_penetration << " sigma ratio " << sigma << " v_lower "
               << v_lower << " v_upper " << v_upper << " (Ek+Es)/E0 "
               << (Ek + stored) / E0 << " contact work / E0 "
-              << contact.work() / E0 << " kinetic jump / E0 "
-              << contact.kinetic_energy_jump() / E0 << std::endl;
+              << contact.work() / E0 << " loss / E0 "
+              << contact.loss(comm) / E0 << std::endl;
 }

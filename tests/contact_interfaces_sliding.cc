@@ -158,7 +158,7 @@ run(const double mu, const double T)
           v.local_element(i) += 0.5 * dt * a.local_element(i);
           u.local_element(i) += dt * v.local_element(i);
         }
-      contact.correct(u, v, dt);
+      contact.correct(u, v, f, dt);
       exceeded = exceeded || contact.penetration_exceeded(1e-6 * h);
       worst_pen = std::max(worst_pen, contact.result().max_penetration);
       m         = contact.measure(u)[0];

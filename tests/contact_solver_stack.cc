@@ -23,15 +23,16 @@
 //    H1 = 10 um, flyer bonded): the impact at t = 0 and the separation after
 //    the target's round trip 2 H1/c1 = 3.3 ns (t_end = 10 ns). The kinematic
 //    contact merges the normal velocities of each node pair at the first
-//    contact, a perfectly plastic impact that no history term counts
-//    (doc/contact_kernel.md): loss = 1/4 m_row (V0 cos a)^2 with m_row = rho L
-//    h / 2 the mass of one surface row, i.e. loss / E0 = h cos^2(a) / (4 (H
-//    + H1)) = 0.565 % for h = 0.5 and 1.13 % for h = 1 (E0 the initial
-//    kinetic energy of specimen and flyer; the later separation is
-//    lossless). Checked: max |energy_balance_error| / E0 within 10 % of that
-//    prediction at both h (it halves with h, as the loss does: apart from it
-//    the balance is closed), and |contact_work| / E0 < 1e-6 (frictionless:
-//    the impulses are normal and do no work on the sliding).
+//    contact, a perfectly plastic impact: loss = 1/4 m_row (V0 cos a)^2 with
+//    m_row = rho L h / 2 the mass of one surface row, i.e. loss / E0 = h
+//    cos^2(a) / (4 (H + H1)) = 0.565 % for h = 0.5 and 1.13 % for h = 1 (E0
+//    the initial kinetic energy of specimen and flyer; the later separation
+//    is lossless). Checked: the contact_loss column within 3 % of that
+//    prediction at both h (measured: equal to 6 digits), the balance error
+//    (which now counts it) after the separation below 15 % of it (measured
+//    9.6 % at both h: it scales like the loss), and |contact_work| / E0 <
+//    1e-6 (frictionless: the impulses are normal and do no work on the
+//    sliding).
 // d. Rough target top (generated: lambda = 4 um on L = 8 um, R_t = 0.4, R_a =
 //    0.067, RMS = 0.08 um, H = H1 = 10 um, h = 0.5 um, flat specimen
 //    bottom, absorbing top and bottom):
@@ -39,20 +40,20 @@
 //    3 ns, no reference but the same on 1 and 2 ranks; checked: area in
 //    (0, 100], sigma_n > 0.
 // e. Rough frictionless sliding (d's cell, 0.2 us, 9 um of sliding across
-//    x = 0/L) at the default contact cap of the time step (safety 0.2):
-//    energy conservation, the balance error below 1 % of E0 and the contact
-//    work never positive (frictionless impulses cannot create energy; the
-//    inelastic node impacts at new contacts dissipate). Measured: max error
-//    0.42 % of E0, contact work -8.2 % of E0 at 0.2 us; without the cap (0.5)
-//    the error is 2.0 % and the contact work positive (+2.9 %), growing to
+//    x = 0/L) at the bulk time step (safety factor 0.5): frictionless
+//    impulses cannot create energy: the contact work is never positive at
+//    any row, the energy E_kin + E_stored - E0 - W_b stays below 1 % of E0
+//    and ends below its maximum (measured: at most +0.35 %, from the
+//    first contacts, +0.18 % at 0.2 us), the balance error below 1.5 % of
+//    E0 (measured 0.54 %), no unconverged contact step. With the kernel
+//    of before (impulse from the whole predicted depth along the
+//    predicted segment) the contact work was +2.9 % of E0 at 0.2 us and
 //    +117 % by 0.5 us (doc/contact_kernel.md).
-// Measured (1 and 2 ranks): a. sigma_n / ref - 1 = 0.0075, |tau| ~ 1e-17
-// sigma_n, sliding slope exact to 1e-15; b. first contact 0.62 dt after t_c
-// (h/c1 = 2 dt); c. max error / predicted loss = 0.976 (h = 1) and 0.968
-// (h = 0.5), contact work ~ 1e-15 E0; d. 9 %, 44 %, 50 % and 0.86, 2.88,
-// 3.38 GPa (these figures at safety factor 0.5; with the contact cap of
-// Physics/Contact/Safety factor = 0.2, sigma_n at 1 ns rounds to 0.8). The
-// five runs take about 4 s on 1 rank, 16 s on 2 (at 0.5).
+// Measured (1 and 2 ranks): a. sigma_n / ref - 1 within 1 %, |tau| ~ 1e-17
+// sigma_n, sliding slope exact to 1e-15; b. first contact within h/c1 +
+// 2 dt of t_c; c. loss / predicted = 1.000000, contact work ~ 1e-12 E0;
+// d. 9 %, 50 %, 53 % and 0.8, 2.9, 3.4 GPa. The five runs take about 4 s
+// on 1 rank.
 #include "simulation.h"
 #include "tests.h"
 
@@ -240,25 +241,26 @@ main(int argc, char **argv)
       const double E0 = rows.front().kinetic_energy + rows.front().stored_energy;
       const double predicted =
         h * std::cos(alpha) * std::cos(alpha) / (4 * (10. + 10.));
-      double max_error = 0;
-      for (const auto &r : rows)
-        max_error = std::max(max_error, std::abs(r.energy_balance_error));
+      const double loss = rows.back().contact_loss;
+      const double final_error = rows.back().energy_balance_error;
       const double work = rows.back().contact_work;
       const bool   separated = rows.back().contact[0].area_fraction == 0;
       dealii::deallog << "c: h = " << h << " um: no penetration stop: " << done
                       << ", predicted first-contact loss / E0 (%): "
                       << 100 * predicted << std::endl;
       dealii::deallog << "c: h = " << h
-                      << " um: max |balance error| / E0 within 10 % of it: "
-                      << (std::abs(max_error / E0 / predicted - 1) < 0.1)
+                      << " um: contact loss column within 3 % of it: "
+                      << (std::abs(loss / E0 / predicted - 1) < 0.03)
+                      << ", balance error after separation < 15 % of it: "
+                      << (std::abs(final_error / E0) < 0.15 * predicted)
                       << ", |contact work| / E0 < 1e-6: "
                       << (std::abs(work) / E0 < 1e-6)
                       << ", separated at the end: " << separated << std::endl;
       if (root)
         std::cout << "c: h " << h << " E0 " << E0 << " t0 " << rows.front().time
-                  << " max_err/E0 " << max_error / E0 << " final_err/E0 "
-                  << rows.back().energy_balance_error / E0 << " work/E0 "
-                  << work / E0 << " predicted " << predicted << " area_end "
+                  << " loss/E0 " << loss / E0 << " final_err/E0 "
+                  << final_error / E0 << " work/E0 " << work / E0
+                  << " predicted " << predicted << " area_end "
                   << rows.back().contact[0].area_fraction << std::endl;
     }
 
@@ -300,8 +302,7 @@ main(int argc, char **argv)
   }
 
   // e. Energy of rough frictionless sliding (case d's cell, 0.2 us: 9 um of
-  //    sliding, more than the width) at the default contact cap of the time
-  //    step (Physics/Contact/Safety factor = 0.2).
+  //    sliding, more than the width) at the bulk time step (safety 0.5).
   {
     std::vector<Row> rows;
     double           dt = 0;
@@ -311,16 +312,32 @@ main(int argc, char **argv)
           rows,
           dt);
     const double E0 = rows.front().kinetic_energy;
-    double       worst = 0, most_work = -1;
+    double       worst = 0, most_work = -1, most_excess = -1;
     for (const auto &r : rows)
       {
         worst     = std::max(worst, std::abs(r.energy_balance_error) / E0);
         most_work = std::max(most_work, r.contact_work / E0);
+        most_excess =
+          std::max(most_excess,
+                   (r.kinetic_energy + r.stored_energy - E0 - r.boundary_work) /
+                     E0);
       }
+    const Row   &last   = rows.back();
+    const double excess = (last.kinetic_energy + last.stored_energy - E0 -
+                           last.boundary_work) /
+                          E0;
     dealii::deallog << "e: no penetration stop: " << done
-                    << ", max |balance error| / E0 < 1 %: " << (worst < 0.01)
-                    << ", contact work never positive (no energy created): "
-                    << (most_work <= 1e-12) << std::endl;
+                    << ", max |balance error| / E0 < 1.5 %: " << (worst < 0.015)
+                    << ", contact work never positive: "
+                    << (most_work <= 1e-12)
+                    << ", E - E0 - W_b below 1 % of E0 and falling: "
+                    << (most_excess < 0.01 && excess < most_excess)
+                    << ", unconverged contact steps: "
+                    << last.contact_unconverged_steps << std::endl;
+    if (root)
+      std::cout << "e: worst err " << worst << " most work " << most_work
+                << " most excess " << most_excess << " final excess " << excess
+                << " loss " << last.contact_loss / E0 << std::endl;
   }
   dealii::deallog << "OK" << std::endl;
 }

@@ -19,9 +19,9 @@ namespace GrainShear
       /// Gauss-Seidel iterations over the contacts per sweep at most (not a
       /// physical parameter: a cap; they stop on iteration_tolerance).
       constexpr unsigned int max_iterations = 500;
-      /// They stop when no gap changes by more than this share of the
-      /// penetration tolerance (the velocities then agree with the exact
-      /// solution of the contacts to about that share of tolerance / Δt).
+      /// They stop when no contact penetrates, nor pushes with its gap open,
+      /// by more than this share of the penetration tolerance (and no
+      /// friction impulse changes by more than the same in gap units).
       constexpr double iteration_tolerance = 1e-3;
 
       /// Projection parameters a hair outside [0, 1] still count as on the
@@ -555,6 +555,9 @@ namespace GrainShear
       };
       if (!(g < 0.) && !(c.lambda_n > 0.))
         return 0.;
+      // The contact's residual: penetration, or a gap left open while it
+      // still pushes.
+      const double residual = std::abs(g);
 
       // Depth already there at the step's start (g0 = g − Δt ġ < 0) goes
       // by position only (Cirak & West 2005): no velocity kick for depth
@@ -598,7 +601,20 @@ namespace GrainShear
           push(impulse, v);
           push(dt * impulse, x); // the predicted positions move with v
         }
-      return (std::abs(d_n) + d_t) * dt * K + positional;
+      return residual + d_t * dt * K;
+    }
+
+    void
+    ContactKernel::iterate(const double dt, const double tolerance)
+    {
+      for (unsigned int iteration = 0; iteration < max_iterations; ++iteration)
+        {
+          double residual = 0.;
+          for (Contact &c : contacts)
+            residual = std::max(residual, resolve(c, dt));
+          if (residual <= iteration_tolerance * tolerance)
+            return;
+        }
     }
 
     double
@@ -687,23 +703,21 @@ namespace GrainShear
       for (unsigned int sweep = 0; sweep < prm.max_sweeps && !pairs.empty();
            ++sweep)
         {
+          // Each pass searches the state the earlier ones corrected, so the
+          // reverse pass only adds what still penetrates: no redundant pairs
+          // of contacts for one touching pair of nodes (their split, and
+          // with it the friction, would be arbitrary).
           for (const auto &pair : pairs)
-            {
-              search(pair.first, pair.second, dt);
-              if (prm.symmetric)
-                search(pair.second, pair.first, dt);
-            }
+            for (unsigned int side = 0; side < (prm.symmetric ? 2u : 1u);
+                 ++side)
+              {
+                search(side == 0 ? pair.first : pair.second,
+                       side == 0 ? pair.second : pair.first,
+                       dt);
+                iterate(dt, tolerance);
+              }
           if (sweep == 0)
             result.n_contacts = contacts.size();
-          for (unsigned int iteration = 0; iteration < max_iterations;
-               ++iteration)
-            {
-              double change = 0.;
-              for (Contact &c : contacts)
-                change = std::max(change, resolve(c, dt));
-              if (change <= iteration_tolerance * tolerance)
-                break;
-            }
           result.n_sweeps = sweep + 1;
           left            = measure(result);
           if (left <= tolerance)

@@ -256,6 +256,11 @@ namespace GrainShear
       void
       start_geometry(Contact &contact, const double dt) const;
 
+      /// Gauss-Seidel iterations over all contacts found so far, until no
+      /// residual exceeds a share of @p tolerance (m).
+      void
+      iterate(const double dt, const double tolerance);
+
       /// Add the contacts of slave surface @p slave against surface
       /// @p master that are not in the list yet.
       void
