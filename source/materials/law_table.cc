@@ -24,6 +24,19 @@ namespace GrainShear
                         "of Eq. (5) (Sec. 2.2); elastic: isotropic Hencky with "
                         "the same E and ν.",
                         Patterns::Selection("thermo-viscoplastic|elastic"));
+      prm.add_parameter(
+        "Kinematics",
+        kinematics,
+        "Deformation gradient the steel's law sees at the 2x2 Gauss points "
+        "of a cell. F-bar: F̄ = (J0/J)^(1/2) F, the isochoric part of F with "
+        "the volume change J0 of the cell centre, and the nodal force the "
+        "exact derivative of the stored energy of F̄ (de Souza Neto et al. "
+        "1996); it does not lock in the isochoric plastic flow of Eqs. (3)-(4) "
+        "and equals full wherever F is uniform in a cell. full: F itself, "
+        "which over-stiffens non-uniform plastic flow (a flat punch on "
+        "h = a/8 cells: limit pressure 22 % high, doc/fbar.md). The ceramic "
+        "is always full.",
+        Patterns::Selection("F-bar|full"));
       prm.add_parameter("Young's modulus",
                         youngs_modulus_GPa,
                         "E of the flyer and target steel (GPa), Table 2.",
@@ -227,6 +240,8 @@ namespace GrainShear
                         ceramic.specific_heat,
                         ceramic.thermal_conductivity,
                         0.}
+      , steel_kinematics(steel.kinematics == "full" ? Kinematics::full :
+                                                      Kinematics::f_bar)
     {
       if (steel.model == "thermo-viscoplastic")
         {

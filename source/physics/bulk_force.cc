@@ -48,8 +48,10 @@ namespace GrainShear
                 blocks.back().n_state;
             const unsigned int n_state =
               law_table.law(law_of_kernel[k]).n_state_variables();
+            const bool f_bar = law_table.kinematics(law_of_kernel[k]) ==
+                               Materials::Kinematics::f_bar;
             blocks.push_back(
-              {law_of_kernel[k], k, k + 1, n_state_total, n_state});
+              {law_of_kernel[k], k, k + 1, n_state_total, n_state, f_bar});
           }
         else
           blocks.back().end = k + 1;
@@ -75,18 +77,32 @@ namespace GrainShear
             ArrayView<double>(state_old.data() + b.state_begin + p, b.n_state));
       state_new = state_old;
 
-      // Reference gradients and JxW at the 2x2 Gauss points, once per mesh.
+      // Reference gradients and JxW at the 2x2 Gauss points, and the
+      // gradients at the cell centre (for F-bar), once per mesh.
       const QGauss<2> quadrature(2);
       FEValues<2>     fe_values(dofs.fe,
                             quadrature,
                             update_gradients | update_JxW_values);
+      const Quadrature<2> centre(Point<2>(0.5, 0.5));
+      FEValues<2>         fe_centre(dofs.fe, centre, update_gradients);
       indices.resize(8 * n_cells);
       gradients.resize(std::size_t(n_cells) * n_q * 4 * 2);
+      centre_gradients.resize(std::size_t(n_cells) * 4 * 2);
       JxW.resize(std::size_t(n_cells) * n_q);
       for (unsigned int k = 0; k < n_cells; ++k)
         {
           const unsigned int c = cell_of_kernel[k];
           fe_values.reinit(dofs.active_cells[c]);
+          fe_centre.reinit(dofs.active_cells[c]);
+          for (unsigned int i = 0; i < dofs.fe.n_dofs_per_cell(); ++i)
+            {
+              const auto ci = dofs.fe.system_to_component_index(i);
+              if (ci.first != 0)
+                continue;
+              const Tensor<1, 2> g = fe_centre.shape_grad_component(i, 0, 0);
+              centre_gradients[(std::size_t(k) * 4 + ci.second) * 2]     = g[0];
+              centre_gradients[(std::size_t(k) * 4 + ci.second) * 2 + 1] = g[1];
+            }
           for (unsigned int i = 0; i < 8; ++i)
             indices[8 * k + i] = dofs.cell_indices[8 * c + i];
           for (unsigned int q = 0; q < n_q; ++q)
@@ -113,6 +129,9 @@ namespace GrainShear
       sigma_zz_batch.resize(n_batch);
       energy_batch.resize(n_batch);
       temperature_batch.resize(n_batch);
+      alpha_batch.resize(n_batch);
+      F0_batch.resize(chunk_cells);
+      T0_batch.resize(chunk_cells);
       plastic_strain.assign(std::size_t(n_cells) * n_q, 0.);
       plastic_strain_rate.assign(std::size_t(n_cells) * n_q, 0.);
       plastic_work_rate.assign(std::size_t(n_cells) * n_q, 0.);
@@ -123,7 +142,8 @@ namespace GrainShear
     inline void
     BulkForce::deformation_gradients(const double      *u_local,
                                      const unsigned int k,
-                                     Tensor<2, 2>      *F) const
+                                     Tensor<2, 2>      *F,
+                                     Tensor<2, 2>      *F0) const
     {
       const unsigned int *idx = &indices[8 * k];
       double              ux[4], uy[4];
@@ -147,6 +167,22 @@ namespace GrainShear
           F[q][0][1] = F01;
           F[q][1][0] = F10;
           F[q][1][1] = F11;
+        }
+      if (F0 != nullptr)
+        {
+          const double *g0 = &centre_gradients[std::size_t(k) * 8];
+          double        F00 = 1., F01 = 0., F10 = 0., F11 = 1.;
+          for (unsigned int a = 0; a < 4; ++a)
+            {
+              F00 += ux[a] * g0[2 * a];
+              F01 += ux[a] * g0[2 * a + 1];
+              F10 += uy[a] * g0[2 * a];
+              F11 += uy[a] * g0[2 * a + 1];
+            }
+          (*F0)[0][0] = F00;
+          (*F0)[0][1] = F01;
+          (*F0)[1][0] = F10;
+          (*F0)[1][1] = F11;
         }
     }
 
@@ -194,8 +230,22 @@ namespace GrainShear
                 std::min(first + chunk_cells, block.end);
               const unsigned int n_p = (last - first) * n_q;
               const std::size_t  p0  = std::size_t(first) * n_q;
-              for (unsigned int k = first; k < last; ++k)
-                deformation_gradients(u_local, k, &F_batch[(k - first) * n_q]);
+              if (block.f_bar)
+                for (unsigned int k = first; k < last; ++k)
+                  {
+                    const unsigned int i = k - first;
+                    deformation_gradients(u_local,
+                                          k,
+                                          &F_batch[i * n_q],
+                                          &F0_batch[i]);
+                    FBar::modify_deformation_gradients<n_q>(
+                      F0_batch[i], &F_batch[i * n_q], &alpha_batch[i * n_q]);
+                  }
+              else
+                for (unsigned int k = first; k < last; ++k)
+                  deformation_gradients(u_local,
+                                        k,
+                                        &F_batch[(k - first) * n_q]);
               if (coupled)
                 for (unsigned int k = first; k < last; ++k)
                   {
@@ -239,7 +289,22 @@ namespace GrainShear
                                              n_p * block.n_state),
                            out);
 
-              // Scatter f_a -= Σ_q P ∇N_a JxW (and δ Ẇ^p N_a JxW as heat).
+              // F-bar: the law's P̄_q become the effective P_q, plus the
+              // centre stress T_0 of each cell.
+              if (block.f_bar)
+                for (unsigned int k = first; k < last; ++k)
+                  {
+                    const unsigned int i = k - first;
+                    T0_batch[i] = FBar::effective_stresses<n_q>(
+                      F0_batch[i],
+                      &F_batch[i * n_q],
+                      &alpha_batch[i * n_q],
+                      &JxW[std::size_t(k) * n_q],
+                      &P_batch[i * n_q]);
+                  }
+
+              // Scatter f_a -= Σ_q P ∇N_a JxW (+ T_0 ∇N_a(X_0) for F-bar),
+              // and δ Ẇ^p N_a JxW as heat.
               for (unsigned int k = first; k < last; ++k)
                 {
                   const Tensor<2, 2> *P  = &P_batch[(k - first) * n_q];
@@ -260,6 +325,16 @@ namespace GrainShear
                         {
                           fx[a] += P00 * g[2 * a] + P01 * g[2 * a + 1];
                           fy[a] += P10 * g[2 * a] + P11 * g[2 * a + 1];
+                        }
+                    }
+                  if (block.f_bar)
+                    {
+                      const Tensor<2, 2> &T0 = T0_batch[k - first];
+                      const double *g0 = &centre_gradients[std::size_t(k) * 8];
+                      for (unsigned int a = 0; a < 4; ++a)
+                        {
+                          fx[a] += T0[0][0] * g0[2 * a] + T0[0][1] * g0[2 * a + 1];
+                          fy[a] += T0[1][0] * g0[2 * a] + T0[1][1] * g0[2 * a + 1];
                         }
                     }
                   const unsigned int *idx = &indices[8 * k];
@@ -322,16 +397,30 @@ namespace GrainShear
     void
     BulkForce::cell_stress(const double      *u_local,
                            const unsigned int k,
+                           Tensor<2, 2>      *F,
                            Tensor<2, 2>      *P,
-                           double            *sigma_zz) const
+                           double            *sigma_zz,
+                           Tensor<2, 2>      *F0,
+                           double            *alpha) const
     {
-      Tensor<2, 2> F[n_q];
       double       energy[n_q], plastic[n_q];
-      deformation_gradients(u_local, k, F);
+      const Block *block = &blocks[block_of_kernel[k]];
+      if (block->f_bar)
+        {
+          Tensor<2, 2> centre;
+          double       a[n_q];
+          deformation_gradients(u_local, k, F, &centre);
+          FBar::modify_deformation_gradients<n_q>(centre, F, a);
+          if (F0 != nullptr)
+            *F0 = centre;
+          if (alpha != nullptr)
+            std::copy(a, a + n_q, alpha);
+        }
+      else
+        deformation_gradients(u_local, k, F);
       const Materials::BulkLaw &law = laws->law(law_of_kernel[k]);
       // History laws are evaluated from their committed (old) state; the
       // result is for output only and is discarded.
-      const Block *block = &blocks[block_of_kernel[k]];
       const std::size_t   s0 =
         block->state_begin +
         std::size_t(k - block->begin) * n_q * block->n_state;
@@ -358,17 +447,26 @@ namespace GrainShear
       for (unsigned int i = 0; i < cells.size(); ++i)
         {
           const unsigned int k = kernel_of_cell[cells[i]];
-          Tensor<2, 2>       P[n_q];
-          double             sigma_zz[n_q];
-          cell_stress(u.begin(), k, P, sigma_zz);
+          const bool         f_bar = blocks[block_of_kernel[k]].f_bar;
+          Tensor<2, 2>       F[n_q], P[n_q], F0, T0;
+          double             sigma_zz[n_q], alpha[n_q];
+          cell_stress(u.begin(), k, F, P, sigma_zz, &F0, alpha);
           const double *g  = &gradients[std::size_t(k) * n_q * 8];
+          const double *g0 = &centre_gradients[std::size_t(k) * 8];
           const double *jw = &JxW[std::size_t(k) * n_q];
+          if (f_bar)
+            T0 = FBar::effective_stresses<n_q>(F0, F, alpha, jw, P);
           for (unsigned int q = 0; q < n_q; ++q, g += 8)
             for (unsigned int a = 0; a < 4; ++a)
               if (node_mask[i] & (1u << a))
                 for (unsigned int d = 0; d < 2; ++d)
                   force[d] -=
                     (P[q][d][0] * g[2 * a] + P[q][d][1] * g[2 * a + 1]) * jw[q];
+          if (f_bar)
+            for (unsigned int a = 0; a < 4; ++a)
+              if (node_mask[i] & (1u << a))
+                for (unsigned int d = 0; d < 2; ++d)
+                  force[d] -= T0[d][0] * g0[2 * a] + T0[d][1] * g0[2 * a + 1];
         }
       return force;
     }
@@ -380,8 +478,7 @@ namespace GrainShear
       const unsigned int k = kernel_of_cell[c];
       Tensor<2, 2>       F[n_q], P[n_q];
       double             sigma_zz[n_q];
-      deformation_gradients(u.begin(), k, F);
-      cell_stress(u.begin(), k, P, sigma_zz);
+      cell_stress(u.begin(), k, F, P, sigma_zz);
       std::array<double, 4> sigma{{0, 0, 0, 0}};
       double                volume = 0;
       for (unsigned int q = 0; q < n_q; ++q)
@@ -428,7 +525,8 @@ namespace GrainShear
       return sizeof(unsigned int) *
                (indices.size() + cell_of_kernel.size() + kernel_of_cell.size() +
                 law_of_kernel.size()) +
-             sizeof(double) * (gradients.size() + JxW.size() +
+             sizeof(double) * (gradients.size() + centre_gradients.size() +
+                               JxW.size() +
                                state_old.size() + state_new.size());
     }
   } // namespace Physics

@@ -14,10 +14,23 @@ namespace GrainShear
 {
   namespace Materials
   {
+    /**
+     * Which deformation gradient the law of a cell sees at its Gauss points:
+     * F_q itself (full), or F̄_q = (J_0/J_q)^(1/2) F_q with J_0 the Jacobian
+     * at the cell centre (F-bar, physics/f_bar.h), which does not lock in
+     * isochoric plastic flow.
+     */
+    enum class Kinematics
+    {
+      full,
+      f_bar
+    };
+
     /// Steel anvils (Table 2), subsection "Materials/Steel", paper units.
     struct SteelParameters
     {
       std::string model = "thermo-viscoplastic"; ///< or "elastic"
+      std::string kinematics = "F-bar";          ///< or "full"
       double youngs_modulus_GPa = 214.3; ///< E (GPa)
       double poisson_ratio      = 0.299; ///< ν
       double density            = 7861.; ///< ρ (kg/m^3)
@@ -108,6 +121,14 @@ namespace GrainShear
       {
         return laws.size();
       }
+      /// Kinematics of the cells of law @p index: the steel's choice for law
+      /// 0, full for the ceramic.
+      Kinematics
+      kinematics(const unsigned int index) const
+      {
+        return index == 0 ? steel_kinematics : Kinematics::full;
+      }
+
       /// Thermal data of the material of law @p index (Table 3).
       const ThermalProperties &
       thermal(const unsigned int index) const
@@ -130,6 +151,7 @@ namespace GrainShear
       std::vector<unsigned int>             law_of_grain;
       VoigtStiffness                        crystal_stiffness;
       const ThermalProperties               steel_thermal, ceramic_thermal;
+      const Kinematics                      steel_kinematics;
     };
   } // namespace Materials
 } // namespace GrainShear

@@ -5,6 +5,7 @@
 
 #include <grainshear/materials/law_table.h>
 #include <grainshear/physics/dof_tables.h>
+#include <grainshear/physics/f_bar.h>
 
 #include <vector>
 
@@ -20,6 +21,11 @@ namespace GrainShear
      * step only gathers, calls the law (in batches of points of one law,
      * through the Materials::BulkLaw interface), and scatters. Nothing is
      * allocated after reinit().
+     *
+     * The cells of a law whose Materials::LawTable::kinematics() is F-bar
+     * (the steel's option) hand the law F̄_q instead of F_q and scatter the
+     * exact derivative of Σ_q W(F̄_q) JxW_q (physics/f_bar.h); the reference
+     * gradients at the cell centre are stored for them.
      */
     class BulkForce
     {
@@ -91,7 +97,8 @@ namespace GrainShear
                      const std::vector<unsigned int>  &cells,
                      const std::vector<unsigned char> &node_mask) const;
 
-      /// Cell-averaged Cauchy stress {σxx, σyy, σxy, σzz} (Pa) of owned cell k.
+      /// Cell-averaged Cauchy stress {σxx, σyy, σxy, σzz} (Pa) of owned cell k
+      /// (for F-bar cells the law's σ at F̄_q).
       std::array<double, 4>
       cell_cauchy_stress(const VectorType &u, const unsigned int k) const;
 
@@ -127,20 +134,31 @@ namespace GrainShear
         unsigned int begin, end;  ///< kernel cell range
         std::size_t  state_begin; ///< first history double of the block
         unsigned int n_state;     ///< history doubles per point
+        bool         f_bar;       ///< F-bar kinematics (else full)
       };
 
-      /// F at the 4 points of kernel cell k from nodal displacements.
+      /// F at the 4 points of kernel cell k from nodal displacements, and
+      /// if @p F0 is given, F at the cell centre.
       void
       deformation_gradients(const double      *u_local,
                             const unsigned int k,
-                            Tensor<2, 2>      *F) const;
+                            Tensor<2, 2>      *F,
+                            Tensor<2, 2>      *F0 = nullptr) const;
 
-      /// Stress of one cell's points through its law (no history: output only).
+      /**
+       * Stress of one cell's points through its law (no history: output
+       * only). @p F receives the deformation gradients the law saw (F̄_q for
+       * F-bar cells), @p P the law's stresses; if @p F0 and @p alpha are
+       * given, also the centre gradient and the F-bar factors α_q.
+       */
       void
       cell_stress(const double      *u_local,
                   const unsigned int k,
+                  Tensor<2, 2>      *F,
                   Tensor<2, 2>      *P,
-                  double            *sigma_zz) const;
+                  double            *sigma_zz,
+                  Tensor<2, 2>      *F0    = nullptr,
+                  double            *alpha = nullptr) const;
 
       const Materials::LawTable *laws    = nullptr;
       unsigned int               n_cells = 0;
@@ -151,6 +169,7 @@ namespace GrainShear
       std::vector<unsigned int> law_of_kernel;  ///< law of each kernel cell
       std::vector<unsigned int> indices; ///< 8 per kernel cell, [node][comp]
       std::vector<double> gradients; ///< per cell, point, node: dN/dX, dN/dY
+      std::vector<double> centre_gradients; ///< per cell, node: dN/dX, dN/dY at X_0
       std::vector<double> JxW;       ///< per cell, point (m^2 per m)
       std::vector<double> state_old, state_new; ///< law history, by block
       std::vector<unsigned int> block_of_kernel; ///< block of each kernel cell
@@ -168,6 +187,9 @@ namespace GrainShear
       static constexpr unsigned int chunk_cells = 64;
       std::vector<Tensor<2, 2>>     F_batch, P_batch;
       std::vector<double>           sigma_zz_batch, energy_batch, temperature_batch;
+      // F-bar batch scratch: α_q per point; F_0 and T_0 per cell.
+      std::vector<double>           alpha_batch;
+      std::vector<Tensor<2, 2>>     F0_batch, T0_batch;
     };
   } // namespace Physics
 } // namespace GrainShear
