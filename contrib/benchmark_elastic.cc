@@ -5,6 +5,8 @@
 // grains between steel layers, h = 0.5 um (30 000 cells), absorbing top and
 // bottom. Run with 1 and 2 ranks (contrib/benchmark_elastic.sh). Prints
 // figures; it is not a test.
+//
+// Usage: benchmark_elastic [steps = 300] [full | F-bar: steel kinematics]
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
@@ -22,12 +24,17 @@ main(int argc, char **argv)
   const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
   const bool         root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
   const unsigned int n_steps = argc > 1 ? std::stoi(argv[1]) : 300;
+  // Kinematics of the steel layers (a third of the cells): the default, or
+  // "full" / "F-bar" to compare.
+  const std::string kinematics =
+    argc > 2 ? std::string("  set Kinematics = ") + argv[2] + "\n" : "";
 
   const std::string prm_text =
     "subsection Geometry\n subsection Stack\n  set Width = 50\n  set Specimen height = 100\n"
     "  set Anvil layer height = 25\n  set Element size = 1\n  set Maximum element size = 1\n"
     "  set Global refinements = 1\n end\nend\n"
-    "subsection Materials\n subsection Steel\n  set Model = elastic\n end\nend\n"
+    "subsection Materials\n subsection Steel\n  set Model = elastic\n" +
+    kinematics + " end\nend\n"
     "subsection Output\n set Directory = benchmark_output\n set Field format = none\n"
     " set Progress interval = 0\n set Print timings = false\nend\n";
   dealii::ParameterHandler              prm;

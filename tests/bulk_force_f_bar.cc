@@ -16,7 +16,14 @@
 //   differences of the force) has exactly the 3 rigid-body zero eigenvalues;
 // - stable step: its highest frequency (lumped mass) does not exceed the full
 //   cell's, because the F-bar stiffness at the reference state is the full one
-//   with the volumetric term integrated at the centre only (doc/model.md).
+//   with the volumetric term integrated at the centre only (doc/model.md);
+// - energy: free vibration of the block (elastic steel, F-bar, free
+//   boundaries, a non-uniform initial velocity of 50 m/s) by velocity Verlet
+//   conserves E_kin + Σ_q W(F̄_q) JxW_q up to the scheme's O(Δt²) error:
+//   below 1e-2 of E_0 at Δt = 0.5 h_min/c_1 over 400 steps (measured 6.4e-3:
+//   the initial field excites the block's highest modes), and the error falls
+//   by a factor in [3, 5] at Δt/2 (measured 4.0); a force that is not the
+//   derivative of the energy would leave an error that does not fall.
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/tria_description.h>
 #include <deal.II/lac/lapack_full_matrix.h>
@@ -181,6 +188,49 @@ namespace
     return S;
   }
 
+  // max_n |E_n - E_0| / E_0 of a free vibration over @p duration (s) with
+  // steps of @p dt, from the initial velocity v = (sin, cos) waves of 50 m/s.
+  double
+  energy_error(Physics::BulkForce &bulk, const Physics::DofTables &dofs,
+               const Physics::VectorType &mass, const double dt,
+               const double duration)
+  {
+    Physics::VectorType u, v, f;
+    u.reinit(mass);
+    v.reinit(mass);
+    f.reinit(mass);
+    for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+      for (unsigned int a = 0; a < 4; ++a)
+        {
+          const auto X = dofs.active_cells[c]->vertex(a) / h;
+          v.local_element(dofs.index(c, a, 0)) = 50. * std::sin(1.1 * X[1] + 0.4 * X[0]);
+          v.local_element(dofs.index(c, a, 1)) = 50. * std::cos(0.8 * X[0] - 0.3 * X[1]);
+        }
+    auto kinetic = [&]() {
+      double e = 0;
+      for (unsigned int i = 0; i < v.locally_owned_size(); ++i)
+        e += 0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
+      return e;
+    };
+    double       stored = forces(bulk, u, f);
+    const double E0     = kinetic() + stored;
+    double       error  = 0;
+    const auto   n      = static_cast<unsigned int>(std::round(duration / dt));
+    for (unsigned int s = 0; s < n; ++s)
+      {
+        for (unsigned int i = 0; i < u.locally_owned_size(); ++i)
+          {
+            v.local_element(i) += 0.5 * dt * f.local_element(i) / mass.local_element(i);
+            u.local_element(i) += dt * v.local_element(i);
+          }
+        stored = forces(bulk, u, f);
+        for (unsigned int i = 0; i < u.locally_owned_size(); ++i)
+          v.local_element(i) += 0.5 * dt * f.local_element(i) / mass.local_element(i);
+        error = std::max(error, std::abs(kinetic() + stored - E0) / E0);
+      }
+    return error;
+  }
+
   std::vector<double>
   eigenvalues(dealii::LAPACKFullMatrix<double> S)
   {
@@ -258,6 +308,26 @@ main(int argc, char **argv)
       std::cout << model << " derivative errors F-bar " << error_bar << " full "
                 << error_full << ", F-bar vs full " << change << std::endl;
     }
+
+  // Free vibration with F-bar: energy conserved to O(dt^2).
+  {
+    Kernel              bar("elastic", "F-bar", dofs);
+    Physics::VectorType mass;
+    Physics::assemble_lumped_mass(
+      dofs, std::vector<double>(dofs.active_cells.size(), 7861.), mass);
+    double h_min = 1e300;
+    for (const auto &cell : dofs.active_cells)
+      for (unsigned int l = 0; l < 4; ++l)
+        h_min = std::min(h_min, cell->line(l)->diameter());
+    const double dt       = 0.5 * h_min / bar.laws.law(0).max_wave_speed();
+    const double error    = energy_error(bar.bulk, dofs, mass, dt, 400 * dt);
+    const double error_h2 = energy_error(bar.bulk, dofs, mass, 0.5 * dt, 400 * dt);
+    dealii::deallog << "free vibration, F-bar: |E - E0| / E0 < 1e-2: " << (error < 1e-2)
+                    << ", ratio dt : dt/2 in [3, 5]: "
+                    << (error / error_h2 > 3 && error / error_h2 < 5) << std::endl;
+    std::cout << "free vibration energy error " << error << " at dt, " << error_h2
+              << " at dt/2" << std::endl;
+  }
 
   // One distorted cell: hourglass modes and highest frequency.
   dealii::parallel::distributed::Triangulation<2> one(MPI_COMM_WORLD);
