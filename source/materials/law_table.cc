@@ -31,11 +31,11 @@ namespace GrainShear
         "of a cell. F-bar: F̄ = (J0/J)^(1/2) F, the isochoric part of F with "
         "the volume change J0 of the cell centre, and the nodal force the "
         "exact derivative of the stored energy of F̄ (de Souza Neto et al. "
-        "1996); it does not lock in the isochoric plastic flow of Eqs. (3)-(4) "
+        "1996); it does not lock in the isochoric J2 plastic flow of Sec. 2.2 "
         "and equals full wherever F is uniform in a cell. full: F itself, "
-        "which over-stiffens non-uniform plastic flow (a flat punch on "
-        "h = a/8 cells: limit pressure 22 % high, doc/fbar.md). The ceramic "
-        "is always full.",
+        "which locks in non-uniform plastic flow (flat punch, a/h = 8: "
+        "pressure 18 % above Prandtl's limit and still rising, F-bar 4.7 %; "
+        "doc/fbar.md). The ceramic is always full.",
         Patterns::Selection("F-bar|full"));
       prm.add_parameter("Young's modulus",
                         youngs_modulus_GPa,

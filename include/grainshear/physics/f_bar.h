@@ -78,7 +78,9 @@ namespace GrainShear
                          const Number               *JxW,
                          Tensor<2, 2, Number>       *P)
       {
-        Number weighted_s = Number(0.);
+        // det F̄_q = α_q² J_q = J_0: one reciprocal per cell.
+        const Number inv_J0     = Number(1.) / determinant_2x2(F0);
+        Number       weighted_s = Number(0.);
         for (unsigned int q = 0; q < n_q; ++q)
           {
             const Tensor<2, 2, Number> &Fb = F_bar[q];
@@ -86,14 +88,14 @@ namespace GrainShear
               0.5 * (P[q][0][0] * Fb[0][0] + P[q][0][1] * Fb[0][1] +
                      P[q][1][0] * Fb[1][0] + P[q][1][1] * Fb[1][1]);
             // s F̄⁻ᵀ = s cof(F̄) / det F̄
-            const Number c = s / determinant_2x2(Fb);
+            const Number c = s * inv_J0;
             P[q][0][0]     = alpha[q] * (P[q][0][0] - c * Fb[1][1]);
             P[q][0][1]     = alpha[q] * (P[q][0][1] + c * Fb[1][0]);
             P[q][1][0]     = alpha[q] * (P[q][1][0] + c * Fb[0][1]);
             P[q][1][1]     = alpha[q] * (P[q][1][1] - c * Fb[0][0]);
             weighted_s += JxW[q] * s;
           }
-        const Number         c0 = weighted_s / determinant_2x2(F0);
+        const Number         c0 = weighted_s * inv_J0;
         Tensor<2, 2, Number> T0;
         T0[0][0] = c0 * F0[1][1];
         T0[0][1] = -c0 * F0[1][0];
