@@ -15,6 +15,19 @@ namespace GrainShear
     CohesiveTriangular::Parameters::declare_parameters(
       dealii::ParameterHandler &prm)
     {
+      prm.declare_entry(
+        "Activation",
+        "intrinsic",
+        dealii::Patterns::Selection("intrinsic|extrinsic"),
+        "intrinsic: every facet is an elastic spring of initial slope "
+        "T_max/(lambda_cr delta_n) from the start (Eqs. 1-2 as printed; the "
+        "springs lower the stable time step, reported at start-up). "
+        "extrinsic: coincident grain-boundary nodes are tied (rigid, "
+        "momentum-exact) until the effective traction sqrt(<T_n>^2 + "
+        "(delta_t/delta_n T_t/xi)^2) of a facet point reaches T_max; it then "
+        "softens from T_max to zero at lambda = 1 (Eqs. 1-2 with lambda_cr "
+        "-> 0, same G_IC), unloads rigidly, and the time step is the bulk "
+        "one. Critical lambda and Initial stiffness are then unused.");
       prm.declare_entry("Young's modulus for toughness",
                         "473.1",
                         dealii::Patterns::Double(0.),
@@ -62,6 +75,9 @@ namespace GrainShear
     CohesiveTriangular::Parameters::parse_parameters(
       dealii::ParameterHandler &prm)
     {
+      activation     = prm.get("Activation") == "extrinsic" ?
+                         Activation::extrinsic :
+                         Activation::intrinsic;
       youngs_modulus = prm.get_double("Young's modulus for toughness") * 1e9;
       poisson_ratio  = prm.get_double("Poisson ratio for toughness");
       xi             = prm.get_double("Mixity xi");

@@ -6,6 +6,7 @@
 #include <grainshear/geometry/polycrystal.h>
 #include <grainshear/geometry/stack.h>
 #include <grainshear/physics/cohesive_force.h>
+#include <grainshear/physics/facet_kinematics.h>
 
 #include <algorithm>
 #include <cmath>
@@ -56,55 +57,6 @@ namespace GrainShear
         double                                  t0, t1;
         std::array<types::global_dof_index, 4> dofs; // [node][component]
       };
-
-      /**
-       * Current frame and jump at the two Lobatto points of facet k:
-       * u[s][a][c] nodal values, N[e][s][a], X points, reference normal.
-       */
-      struct Kinematics
-      {
-        Tensor<1, 2> n, t;
-        Tensor<1, 2> jump[2];
-        Tensor<1, 2> mid[2]; // ½ (u_0 + u_1) at the points
-      };
-
-      inline void
-      kinematics(const double *u, // 8: [s][a][c]
-                 const double *N, // 8: [e][s][a]
-                 const double *geo, // X0 (2), X1 (2), normal (2), w
-                 Kinematics   &k)
-      {
-        Tensor<1, 2> us[2][2]; // [e][s]
-        for (unsigned int e = 0; e < 2; ++e)
-          for (unsigned int s = 0; s < 2; ++s)
-            for (unsigned int c = 0; c < 2; ++c)
-              us[e][s][c] = N[4 * e + 2 * s] * u[4 * s + c] +
-                            N[4 * e + 2 * s + 1] * u[4 * s + 2 + c];
-        Tensor<1, 2> x[2];
-        for (unsigned int e = 0; e < 2; ++e)
-          {
-            k.mid[e]  = 0.5 * (us[e][0] + us[e][1]);
-            k.jump[e] = us[e][1] - us[e][0];
-            x[e][0]   = geo[2 * e] + k.mid[e][0];
-            x[e][1]   = geo[2 * e + 1] + k.mid[e][1];
-          }
-        Tensor<1, 2> tangent = x[1] - x[0];
-        const double length  = tangent.norm();
-        Tensor<1, 2> T_ref;
-        T_ref[0] = geo[2] - geo[0];
-        T_ref[1] = geo[3] - geo[1];
-        // A facet squeezed to (almost) a point keeps its reference frame.
-        if (!(length > 1e-6 * T_ref.norm()))
-          tangent = T_ref;
-        tangent /= tangent.norm();
-        // n = ±(t_y, −t_x), the sign of the reference normal.
-        const double sign =
-          (T_ref[1] * geo[4] - T_ref[0] * geo[5]) >= 0. ? 1. : -1.;
-        k.n[0] = sign * tangent[1];
-        k.n[1] = -sign * tangent[0];
-        k.t[0] = -k.n[1];
-        k.t[1] = k.n[0];
-      }
 
       CohesiveTriangular::Status
       status_of(const CohesiveTriangular::State &s,
@@ -375,7 +327,7 @@ namespace GrainShear
       Sums               sums;
       const unsigned int n = facet_law.size();
       double             uk[8];
-      Kinematics         kin;
+      FacetKinematics    kin;
       for (unsigned int k = 0; k < n; ++k)
         {
           const unsigned int *idx = &indices[8 * k];
@@ -383,7 +335,7 @@ namespace GrainShear
             uk[i] = u.local_element(idx[i]);
           const double *N   = &shape[8 * k];
           const double *geo = &geometry[7 * k];
-          kinematics(uk, N, geo, kin);
+          facet_kinematics(uk, N, geo, kin);
           const double w      = geo[6];
           unsigned int status = 0;
           for (unsigned int e = 0; e < 2; ++e)
@@ -504,7 +456,8 @@ namespace GrainShear
     CohesiveForce::write_crack_pattern(const std::string &directory,
                                        const unsigned int output_number,
                                        const double       time,
-                                       const VectorType  &u) const
+                                       const VectorType  &u,
+                                       const std::vector<PointStatus> *points) const
     {
       Assert(dof_tables != nullptr, ExcMessage("Call reinit() first."));
       const MPI_Comm comm = dof_tables->dof_handler.get_communicator();
@@ -514,13 +467,13 @@ namespace GrainShear
       std::vector<double>    mine;
       mine.reserve(per_facet * facets.size());
       double     uk[8];
-      Kinematics kin;
+      FacetKinematics kin;
       for (unsigned int k = 0; k < facets.size(); ++k)
         {
           for (unsigned int i = 0; i < 8; ++i)
             uk[i] = u.local_element(indices[8 * k + i]);
           const double *geo = &geometry[7 * k];
-          kinematics(uk, &shape[8 * k], geo, kin);
+          facet_kinematics(uk, &shape[8 * k], geo, kin);
           const double G_IC =
             0.5 * facet_law[k].max_traction * facet_law[k].critical_opening;
           mine.push_back(double(facets[k].facet_id));
@@ -542,18 +495,44 @@ namespace GrainShear
                              status_of(s, facet_law[k])))});
             }
         }
-      const std::vector<std::vector<double>> all =
+      std::vector<std::vector<double>> all =
         Utilities::MPI::gather(comm, mine, 0);
+      // Histories kept elsewhere (extrinsic ties) replace the point data.
+      std::vector<double> status_mine;
+      if (points != nullptr)
+        for (const auto &p : *points)
+          status_mine.insert(status_mine.end(),
+                             {double(p.facet_id),
+                              double(p.point),
+                              p.damage,
+                              p.lambda_max,
+                              double(p.status)});
+      const std::vector<std::vector<double>> statuses =
+        Utilities::MPI::gather(comm, status_mine, 0);
       if (Utilities::MPI::this_mpi_process(comm) != 0)
         return;
 
-      std::vector<const double *> rows;
-      for (const auto &v : all)
+      std::vector<double *> rows;
+      for (auto &v : all)
         for (unsigned int i = 0; i < v.size(); i += per_facet)
           rows.push_back(&v[i]);
       std::sort(rows.begin(), rows.end(), [](const double *a, const double *b) {
         return a[0] < b[0];
       });
+      for (const auto &v : statuses)
+        for (unsigned int i = 0; i < v.size(); i += 5)
+          {
+            const auto it = std::lower_bound(
+              rows.begin(), rows.end(), v[i], [](const double *r, const double id) {
+                return r[0] < id;
+              });
+            AssertThrow(it != rows.end() && (*it)[0] == v[i],
+                        ExcMessage("write_crack_pattern: unknown facet."));
+            double *r = *it + per_point * static_cast<unsigned int>(v[i + 1]);
+            r[7]      = v[i + 2];
+            r[8]      = v[i + 3];
+            r[11]     = v[i + 4];
+          }
 
       char name[32];
       std::snprintf(name, sizeof(name), "cohesive-%05u.vtu", output_number);

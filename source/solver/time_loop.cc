@@ -223,6 +223,8 @@ namespace GrainShear
       // The cohesive springs add to the highest frequency: with the bulk's
       // ω_b = 2/transit, Δt = safety · 2/√(ω_b² + ω_coh²).
       Physics::CohesiveForce::StiffnessLimit springs;
+      const double bulk_dt      = stable_step.dt;
+      double       intrinsic_dt = bulk_dt;
       if (with_cohesive)
         {
           springs = cohesive.stiffness_limit(
@@ -232,7 +234,8 @@ namespace GrainShear
           const double omega_b = 2. / stable_step.transit;
           const double dt      = stable_step.safety * 2. /
                             std::sqrt(omega_b * omega_b + springs.omega_squared);
-          if (dt < stable_step.dt)
+          intrinsic_dt = dt;
+          if (!with_ties && dt < stable_step.dt)
             {
               stable_step.dt               = dt;
               stable_step.cohesive_limited = true;
@@ -262,6 +265,20 @@ namespace GrainShear
         {
           stable_step.dt              = heat.stable_time_step();
           stable_step.heat_limited = true;
+        }
+
+      // Extrinsic grain boundaries: tied from the start, at this step.
+      if (with_ties)
+        {
+          ties.reinit(dofs,
+                      run_parameters.cohesive,
+                      run_parameters.facet_strength,
+                      mass,
+                      stable_step.dt);
+          ties.tie_velocities(v,
+                              nullptr,
+                              stable_step.dt,
+                              Physics::GrainBoundaryTies::Stage::initial);
         }
 
       current_time  = 0;
@@ -313,6 +330,26 @@ namespace GrainShear
                     "from the fixed initial stiffness" :
                     std::to_string(run_parameters.cohesive.lambda_cr))
               << ")" << std::endl;
+      // What the intrinsic springs cost, in either activation.
+      if (with_cohesive && !with_ties)
+        pcout << "Grain boundaries, intrinsic activation: the springs set "
+              << "dt = " << 1e9 * intrinsic_dt << " ns, "
+              << bulk_dt / intrinsic_dt << " x below the bulk step "
+              << 1e9 * bulk_dt << " ns (Activation = extrinsic runs at the "
+              << "bulk step)" << std::endl;
+      if (with_ties)
+        {
+          const auto stats = ties.statistics();
+          pcout << "Grain boundaries, extrinsic activation: " << stats.n_points
+                << " points tied in " << stats.n_clusters
+                << " clusters of coincident nodes (up to "
+                << stats.max_cluster_size << " nodes); dt is the bulk step "
+                << 1e9 * bulk_dt << " ns, the intrinsic springs would need "
+                << 1e9 * intrinsic_dt << " ns (" << bulk_dt / intrinsic_dt
+                << " x the steps); released points' penalty "
+                << 1e-15 * stats.min_penalty << " to "
+                << 1e-15 * stats.max_penalty << " GPa/um" << std::endl;
+        }
       if (with_contact)
         pcout << "Contact: " << contact.interfaces().size()
               << " interface(s), "
@@ -348,6 +385,14 @@ namespace GrainShear
       std::vector<types::global_dof_index> extra;
       if (with_cohesive)
         extra = cohesive.collect(dofs, grain_of_coarse);
+      // Extrinsic grain boundaries: the tie homes read their clusters' DoFs.
+      with_ties = with_cohesive && run_parameters.cohesive.activation ==
+                                     Materials::CohesiveTriangular::Activation::extrinsic;
+      if (with_ties)
+        {
+          const auto more = ties.collect(dofs, cohesive);
+          extra.insert(extra.end(), more.begin(), more.end());
+        }
       if (with_contact)
         {
           const auto more =
@@ -377,7 +422,8 @@ namespace GrainShear
         {
           // Nested in "Bulk - internal forces" when called from advance().
           TimerOutput::Scope scope(timer, "Grain boundaries - cohesive forces");
-          cohesive_sums = cohesive.add_forces(u, f);
+          cohesive_sums =
+            with_ties ? ties.add_forces(u, f) : cohesive.add_forces(u, f);
         }
       stored_energy = sums.stored_energy;
       plastic_power = sums.plastic_power;
@@ -390,7 +436,9 @@ namespace GrainShear
       f.compress(VectorOperation::add);
       heat_power.compress(VectorOperation::add);
       bulk.commit_state();
-      if (with_cohesive)
+      if (with_ties)
+        ties.commit_state();
+      else if (with_cohesive)
         cohesive.commit_state();
     }
 
@@ -443,6 +491,14 @@ namespace GrainShear
                 run_parameters.output.directory + "/.");
             }
         }
+      if (with_ties)
+        {
+          TimerOutput::Scope scope(timer, "Grain boundaries - ties");
+          ties.tie_velocities(v,
+                              &u,
+                              dt,
+                              Physics::GrainBoundaryTies::Stage::after_prediction);
+        }
       {
         TimerOutput::Scope scope(timer, "Bulk - internal forces");
         compute_internal_forces(dt);
@@ -462,6 +518,11 @@ namespace GrainShear
         for (unsigned int i = 0; i < n; ++i)
           vv[i] = (vv[i] + half * mi[i] * (ff[i] + cv[i])) /
                   (1. + half * mi[i] * c[i]);
+        if (with_ties)
+          ties.tie_velocities(v,
+                              nullptr,
+                              dt,
+                              Physics::GrainBoundaryTies::Stage::after_correction);
         // Power of the boundary tractions t = −C (v − v∞), trapezoidal in time.
         double power = 0;
         for (const unsigned int i : damped_dofs)
@@ -679,10 +740,16 @@ namespace GrainShear
                           with_contact ? &contact_state : nullptr);
       // The crack pattern goes with the fields.
       if (with_cohesive && run_parameters.output.field_format != "none")
-        cohesive.write_crack_pattern(run_parameters.output.directory,
-                                     field_outputs,
-                                     current_time,
-                                     u);
+        {
+          const auto statuses =
+            with_ties ? ties.point_statuses() :
+                        std::vector<Physics::CohesiveForce::PointStatus>();
+          cohesive.write_crack_pattern(run_parameters.output.directory,
+                                       field_outputs,
+                                       current_time,
+                                       u,
+                                       with_ties ? &statuses : nullptr);
+        }
       ++field_outputs;
     }
 

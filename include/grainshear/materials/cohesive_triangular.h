@@ -104,9 +104,22 @@ namespace GrainShear
     class CohesiveTriangular
     {
     public:
+      /// How a grain boundary starts to act (see Parameters::activation).
+      enum class Activation : unsigned char
+      {
+        /// Elastic springs of initial slope T_max/(λ_cr δ_n) from t = 0
+        /// (Eqs. 1-2 as printed; their stiffness enters the time step).
+        intrinsic,
+        /// Tied (rigid) until the traction reaches T_max, then Eqs. 1-2 with
+        /// λ_cr → 0 (CohesiveExtrinsic): the bulk time step.
+        extrinsic
+      };
+
       /// Facet-independent constants; per-facet T_max, K_IC come separately.
       struct Parameters
       {
+        /// Intrinsic (default, the paper's law) or extrinsic activation.
+        Activation activation = Activation::intrinsic;
         /**
          * Young's modulus E (Pa) in G_IC = K_IC²(1 − ν²)/E. Default: the
          * Voigt-Reuss-Hill average of the alumina crystal of Table 1

@@ -214,11 +214,25 @@ namespace GrainShear
        * @p directory/cohesive.pvd listing every file written so far with its
        * @p time (s). Collective.
        */
+      /// A point history kept outside this class (extrinsic ties).
+      struct PointStatus
+      {
+        std::uint64_t facet_id;
+        unsigned int  point;      ///< 0, 1
+        double        damage;     ///< D/G_IC
+        double        lambda_max; ///< λ_d
+        unsigned int  status;     ///< 0 intact, 1 softening, 2 failed
+      };
+
+      /// As above; the damage, lambda_d and status of the points in
+      /// @p points (this rank's part, any rank may hold any point) replace
+      /// this class's own histories.
       void
-      write_crack_pattern(const std::string &directory,
-                          const unsigned int output_number,
-                          const double       time,
-                          const VectorType  &u) const;
+      write_crack_pattern(const std::string              &directory,
+                          const unsigned int              output_number,
+                          const double                    time,
+                          const VectorType               &u,
+                          const std::vector<PointStatus> *points = nullptr) const;
 
       /// Number of facets, global (each counted once).
       unsigned int
@@ -252,7 +266,6 @@ namespace GrainShear
         return *cohesive_law;
       }
 
-    private:
       /// One facet as collect() finds it (global DoF indices).
       struct FacetRecord
       {
@@ -271,6 +284,14 @@ namespace GrainShear
         std::array<unsigned int, 2> grain;
       };
 
+      /// The facets computed by this rank, by facet_id (after collect()).
+      const std::vector<FacetRecord> &
+      facet_records() const
+      {
+        return facets;
+      }
+
+    private:
       std::vector<FacetRecord> facets; ///< computed here, by facet_id
 
       const DofTables                                  *dof_tables = nullptr;

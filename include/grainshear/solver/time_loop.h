@@ -14,6 +14,7 @@
 #include <grainshear/physics/cohesive_force.h>
 #include <grainshear/physics/contact_interfaces.h>
 #include <grainshear/physics/dof_tables.h>
+#include <grainshear/physics/grain_boundary_ties.h>
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/solver/time_stepping.h>
 
@@ -130,6 +131,17 @@ namespace GrainShear
       {
         return with_cohesive;
       }
+      /// The extrinsic ties (valid with Activation = extrinsic).
+      const Physics::GrainBoundaryTies &
+      grain_boundary_ties() const
+      {
+        return ties;
+      }
+      bool
+      has_ties() const
+      {
+        return with_ties;
+      }
       /// The contact interfaces (valid if any interface is contact).
       const Physics::ContactInterfaces &
       contact_interfaces() const
@@ -188,6 +200,8 @@ namespace GrainShear
       Physics::BulkForce                      bulk;
       Physics::AbsorbingBoundary              boundaries;
       Physics::CohesiveForce                  cohesive;
+      Physics::GrainBoundaryTies              ties; ///< extrinsic activation
+      bool                                    with_ties = false;
       Physics::ContactInterfaces              contact;
       bool                                    with_cohesive = false;
       bool                                    with_contact  = false;

@@ -1,0 +1,178 @@
+#ifndef grainshear_materials_cohesive_extrinsic_h
+#define grainshear_materials_cohesive_extrinsic_h
+
+#include <grainshear/materials/cohesive_triangular.h>
+
+#include <type_traits>
+
+namespace GrainShear
+{
+  namespace Materials
+  {
+    /**
+     * The extrinsic limit λ_cr → 0 of the triangular law of Sec. 2.1
+     * (Eqs. 1-2, Fig. 2): a point of a grain boundary is rigid (tied) until
+     * its traction reaches T_max, then softens linearly from T_max at zero
+     * opening to zero at λ = 1, with the same δ_n = 2 G_IC/T_max and so the
+     * same area G_IC (the paper's "the interface between bodies is intact
+     * until the interface traction reaches the maximum value T_max"). A point
+     * law: no mesh, no MPI. The tie itself (who is held to whom, the traction
+     * it carries) is Physics::GrainBoundaryTies'.
+     *
+     * <h3>Release (derived from Eqs. 1-2)</h3>
+     * With a = ⟨u_n⟩/δ_n, b = ξ u_t/δ_t, λ = √(a² + b²) and T(λ) the
+     * envelope, Eqs. 1-2 read T_n = T a/λ, T_t = α (u_t/δ_t) T/λ =
+     * (ξ/r) T b/λ (α = ξ²/r, r = δ_t/δ_n), so on every loading path
+     *   T_eff = √(⟨T_n⟩² + (r T_t/ξ)²) = T(λ):
+     * T_eff is the traction the envelope bounds. A tied point is released when
+     * the effective value of its tie traction reaches the current strength
+     * T_max (1 − λ_d) (T_max for a virgin point): at T_n = T_max in mode I,
+     * at |T_t| = (ξ/r) T_max in mode II (= ξ T_max for δ_t = δ_n, the
+     * intrinsic law's peak_shear_traction()), on the ellipse between them in
+     * mixed mode. Compression does not count (⟨T_n⟩, like λ ignores u_n < 0):
+     * a compressed point is released by shear only.
+     *
+     * <h3>Softening (no traction jump)</h3>
+     * At release the point stores its jump s (the reference of the episode)
+     * and the direction of its tie traction in the scaled plane,
+     * d = (⟨T_n⟩, r T_t/ξ)/T_eff, and is placed where the intrinsic law
+     * would be at its peak along d: the scaled vector
+     *   z = (⟨u_n − s_n⟩/δ_n, ξ (u_t − s_t)/δ_t) + λ_cr d
+     * starts at |z| = λ_cr (λ_cr of the facet, CohesiveTriangular::facet()),
+     * and λ_d = λ_0 + |z| − λ_cr (λ_0 the λ_d at release). The tractions are
+     * Eqs. 1-2 with their rising branch replaced by the tie and the same
+     * G_IC: along z, of effective value T_max (1 − λ_d),
+     *   T_n = T_max (1 − λ_d) z_a/|z|,   T_t = (ξ/r) T_max (1 − λ_d) z_b/|z|.
+     * So the first traction after release is the tie traction's direction at
+     * magnitude T_max: continuous in magnitude and direction, as Papoulia et
+     * al. (2003) require (without the offset the direction would jump to
+     * that of the first, arbitrary, opening increment). The work done is
+     * δ_n ∫ T d|z|, so a monotonic path dissipates
+     *   D(λ_d) = G_IC (2 λ_d − λ_d²)   (G_IC at λ_d = 1),
+     * in mode I, II or mixed: the λ_cr → 0 limit of the intrinsic law's
+     * dissipation, whatever λ_cr the offset uses.
+     *
+     * <h3>Unloading: rigid, not elastic (choice made here)</h3>
+     * Fig. 2 unloads towards the origin with the secant T(λ_d)/(λ_d δ_n),
+     * which is unbounded as λ_d → 0: at the bulk time step an explicit spring
+     * that stiff is unstable, and any stable (softer) spring would have to be
+     * preloaded at release, creating up to ½ T_max²/k of energy per unit
+     * length (several G_IC at the bulk-stable k ≈ M/h). So a point that
+     * unloads is tied again, rigid at its current jump, which it then keeps
+     * (a residual opening below λ_d δ_n: at most δ_n, or δ_t/ξ in shear),
+     * and is released again when its tie traction reaches T_max (1 − λ_d),
+     * in any direction, starting a new episode from there (λ_0 = λ_d, s the
+     * current jump, d the new tie traction's direction).
+     *
+     * Unloading means |z| has fallen back by more than a band of λ_cr below
+     * its maximum. Inside the band the traction keeps its value T_max
+     * (1 − λ_d) along z (a plateau: back and forth inside it is conservative,
+     * the potential T_max (1 − λ_d) δ_n (|z| − |z|_max) ≤ 0 is the stored
+     * energy), so the high-frequency jitter of the nodes does not tie and
+     * release a point every step (without the band the mode-I bar of the
+     * tests lost 5 % of G_IC to that). What the plateau gave back before a
+     * point is tied again is subtracted from its dissipation (State::
+     * returned_energy), so D + stored is the work done on the point.
+     *
+     * Monotonic paths are those of Eqs. 1-2 exactly; a reversed path
+     * accumulates damage along its length (a full reversal costs what the
+     * same opening forward would) where Fig. 2 would first travel elastically
+     * through the origin. Nothing is stored in a tie.
+     *
+     * <h3>Compression and failed points</h3>
+     * A tied point is rigid in compression too. A released point (opening or
+     * failed) resists interpenetration u_n < 0 with a penalty
+     * T_n = k_p u_n, and a failed one (λ_d ≥ 1) carries Coulomb friction
+     * (coefficient μ) by the same return mapping as the intrinsic law, with
+     * the sticking stiffness k_p. k_p is the caller's (the solver chooses it
+     * so that the springs do not lower the bulk time step); the law only uses
+     * it.
+     */
+    class CohesiveExtrinsic
+    {
+    public:
+      /// Where a point is.
+      enum class Mode : unsigned char
+      {
+        tied,    ///< rigid: the tie holds it (virgin, or unloaded)
+        opening, ///< released, on the envelope T_max (1 − λ_d)
+        failed   ///< λ_d ≥ 1: penalty contact and friction only
+      };
+
+      /// History of one point (trivially copyable, old/new pairs).
+      struct State
+      {
+        /// λ_d, the damage variable (≥ 0; failed at 1).
+        double lambda_max = 0.;
+        /// λ_d when the current episode began (λ_0).
+        double episode_start = 0.;
+        /// The jump s at the start of the episode (m): opening, slip.
+        double reference_opening = 0.;
+        double reference_slip    = 0.;
+        /// Scaled direction of the traction at release, (d_a, d_b).
+        double direction_a = 1.;
+        double direction_b = 0.;
+        /// Work given back by the plateau before the point was tied again
+        /// (J/m², see the unloading band).
+        double returned_energy = 0.;
+        /// Friction slip (m) and work (J/m²) on the failed faces.
+        double friction_slip = 0.;
+        double friction_work = 0.;
+        Mode   mode          = Mode::tied;
+      };
+
+      /// @p law supplies the per-facet constants and ξ, r, μ.
+      explicit CohesiveExtrinsic(const CohesiveTriangular &law);
+
+      /// T_eff = √(⟨T_n⟩² + (r T_t/ξ)²) (Pa): what the envelope bounds.
+      double
+      effective_traction(const double normal_traction,
+                         const double tangential_traction) const;
+
+      /// T_max (1 − λ_d)⁺: the effective traction that releases @p s.
+      double
+      strength(const CohesiveTriangular::Facet &facet, const State &s) const;
+
+      /**
+       * Release the tied point @p s if the tie traction (@p normal_traction,
+       * @p tangential_traction, Pa) reaches strength(); @p jump is its
+       * current jump (the reference of the new episode). Returns whether it
+       * was released. Failed or already released points are left alone.
+       */
+      bool
+      release(const CohesiveTriangular::Facet &facet,
+              const CohesiveTriangular::Input &jump,
+              const double                     normal_traction,
+              const double                     tangential_traction,
+              State                           &s) const;
+
+      /**
+       * The point law of a point, for jump @p in: from @p old the new history
+       * @p now and the tractions and energies @p out (tied points: zero
+       * traction, the tie carries it). An opening point whose |z| decreases
+       * comes back tied (now.mode == Mode::tied) with zero traction.
+       * @p penalty_stiffness k_p (Pa/m, > 0) for compression and friction.
+       * @p old and @p now must not alias.
+       */
+      void
+      update(const CohesiveTriangular::Facet  &facet,
+             const CohesiveTriangular::Input  &in,
+             const State                      &old,
+             State                            &now,
+             CohesiveTriangular::Output       &out,
+             const double                      penalty_stiffness) const;
+
+      /// Φ(λ_d) = G_IC (2 λ_d − λ_d²) for λ_d < 1, G_IC beyond (J/m²): the
+      /// dissipation of a monotonic path.
+      static double
+      dissipated_energy(const double fracture_energy, const double lambda_max);
+
+      const CohesiveTriangular &law;
+    };
+
+    static_assert(std::is_trivially_copyable<CohesiveExtrinsic::State>::value,
+                  "the extrinsic history lives in flat arrays");
+  } // namespace Materials
+} // namespace GrainShear
+
+#endif

@@ -1,0 +1,162 @@
+#include <deal.II/base/exceptions.h>
+
+#include <grainshear/materials/cohesive_extrinsic.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace GrainShear
+{
+  namespace Materials
+  {
+    CohesiveExtrinsic::CohesiveExtrinsic(const CohesiveTriangular &law)
+      : law(law)
+    {}
+
+    double
+    CohesiveExtrinsic::effective_traction(const double normal_traction,
+                                          const double tangential_traction) const
+    {
+      const double a = std::max(normal_traction, 0.);
+      const double b = law.parameters.critical_slip_ratio / law.parameters.xi *
+                       tangential_traction;
+      return std::sqrt(a * a + b * b);
+    }
+
+    double
+    CohesiveExtrinsic::strength(const CohesiveTriangular::Facet &facet,
+                                const State                     &s) const
+    {
+      return facet.max_traction * std::max(1. - s.lambda_max, 0.);
+    }
+
+    double
+    CohesiveExtrinsic::dissipated_energy(const double fracture_energy,
+                                         const double lambda_max)
+    {
+      const double l = std::min(lambda_max, 1.);
+      return fracture_energy * (2. * l - l * l);
+    }
+
+    bool
+    CohesiveExtrinsic::release(const CohesiveTriangular::Facet &facet,
+                               const CohesiveTriangular::Input &jump,
+                               const double                     normal_traction,
+                               const double tangential_traction,
+                               State       &s) const
+    {
+      if (s.mode != Mode::tied)
+        return false;
+      const double T_eff =
+        effective_traction(normal_traction, tangential_traction);
+      if (!(T_eff >= strength(facet, s)) || T_eff <= 0.)
+        return false;
+      s.mode              = Mode::opening;
+      s.episode_start     = s.lambda_max;
+      s.reference_opening = jump.opening;
+      s.reference_slip    = jump.slip;
+      s.direction_a       = std::max(normal_traction, 0.) / T_eff;
+      s.direction_b       = law.parameters.critical_slip_ratio /
+                      law.parameters.xi * tangential_traction / T_eff;
+      return true;
+    }
+
+    // Eqs. 1-2 with λ_cr = 0 from the episode's reference, rigid unloading,
+    // and the intrinsic law's failed branch with the penalty stiffness; see
+    // the class documentation.
+    void
+    CohesiveExtrinsic::update(const CohesiveTriangular::Facet &facet,
+                              const CohesiveTriangular::Input &in,
+                              const State                     &old,
+                              State                           &now,
+                              CohesiveTriangular::Output      &out,
+                              const double penalty_stiffness) const
+    {
+      Assert(penalty_stiffness > 0., dealii::ExcMessage("need k_p > 0"));
+      const double T_max   = facet.max_traction;
+      const double delta_n = facet.critical_opening;
+      const double delta_t = law.parameters.critical_slip_ratio * delta_n;
+      const double xi      = law.parameters.xi;
+      const double G_IC    = 0.5 * T_max * delta_n;
+      const double compression = std::min(in.opening, 0.);
+      const double T_contact   = penalty_stiffness * compression;
+      const double psi_contact = 0.5 * penalty_stiffness * compression * compression;
+
+      now = old;
+      out = CohesiveTriangular::Output();
+      if (old.mode == Mode::opening)
+        {
+          // z: the scaled jump since release plus the virtual offset
+          // λ_cr d (the intrinsic peak along the release direction).
+          const double rho_0 = facet.lambda_cr;
+          const double z_a =
+            std::max(in.opening - old.reference_opening, 0.) / delta_n +
+            rho_0 * old.direction_a;
+          const double z_b =
+            xi * (in.slip - old.reference_slip) / delta_t + rho_0 * old.direction_b;
+          const double z     = std::sqrt(z_a * z_a + z_b * z_b);
+          const double z_max = old.lambda_max - old.episode_start + rho_0;
+          if (z < z_max - rho_0)
+            {
+              // Unloaded by more than the band: rigid from here. The
+              // plateau gave back T (z_max − z) δ_n of the work absorbed.
+              now.mode = Mode::tied;
+              now.returned_energy +=
+                T_max * (1. - old.lambda_max) * (z_max - z) * delta_n;
+            }
+          else
+            {
+              now.lambda_max =
+                std::max(old.lambda_max, old.episode_start + z - rho_0);
+              if (now.lambda_max >= 1.)
+                now.mode = Mode::failed;
+              else
+                {
+                  const double T = T_max * (1. - now.lambda_max);
+                  out.normal_traction = T * z_a / z + T_contact;
+                  out.tangential_traction =
+                    xi / law.parameters.critical_slip_ratio * T * z_b / z;
+                  // The plateau's potential, ≤ 0 inside the band.
+                  out.stored_energy =
+                    psi_contact + T * delta_n *
+                                    (z - (now.lambda_max -
+                                          old.episode_start + rho_0));
+                }
+            }
+        }
+      if (now.mode == Mode::failed)
+        {
+          // Friction starts at failure with unstretched sticking faces.
+          const double k_t   = penalty_stiffness;
+          const double s_old =
+            old.mode == Mode::failed ? old.friction_slip : in.slip;
+          const double trial = k_t * (in.slip - s_old);
+          const double limit =
+            law.parameters.friction_coefficient * (0. - T_contact);
+          double T_t = trial;
+          double s   = s_old;
+          if (std::abs(trial) > limit)
+            {
+              T_t = limit > 0. ? std::copysign(limit, trial) : 0.;
+              s   = in.slip - T_t / k_t;
+            }
+          out.normal_traction     = T_contact;
+          out.tangential_traction = T_t;
+          out.stored_energy       = psi_contact + 0.5 * T_t * T_t / k_t;
+          now.friction_slip       = s;
+          now.friction_work =
+            old.friction_work + std::abs(T_t) * std::abs(s - s_old);
+        }
+
+      out.dissipated_energy =
+        dissipated_energy(G_IC, now.lambda_max) - now.returned_energy;
+      out.friction_work     = now.friction_work;
+      out.damage            = out.dissipated_energy / G_IC;
+      out.status            = now.mode == Mode::failed ?
+                                CohesiveTriangular::Status::failed :
+                                (now.lambda_max > 0. ?
+                                   CohesiveTriangular::Status::softening :
+                                   CohesiveTriangular::Status::intact);
+    }
+  } // namespace Materials
+} // namespace GrainShear

@@ -1,0 +1,553 @@
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+
+#include <grainshear/physics/facet_kinematics.h>
+#include <grainshear/physics/grain_boundary_ties.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace GrainShear
+{
+  namespace Physics
+  {
+    namespace
+    {
+      using Materials::CohesiveExtrinsic;
+      using Materials::CohesiveTriangular;
+
+      /// Doubles per facet in collect()'s exchange: id, 8 DoFs, 8 shape
+      /// values, 7 geometry values.
+      constexpr unsigned int facet_size = 24;
+
+      /// Node a (0, 1) of side s that point e of a conforming facet sits on.
+      unsigned int
+      node_of_point(const double *shape, const unsigned int e, const unsigned int s)
+      {
+        return shape[4 * e + 2 * s] > 0.5 ? 0 : 1;
+      }
+
+      /// Union-find root with path halving.
+      unsigned int
+      root(std::vector<unsigned int> &parent, unsigned int i)
+      {
+        while (parent[i] != i)
+          {
+            parent[i] = parent[parent[i]];
+            i         = parent[i];
+          }
+        return i;
+      }
+    } // namespace
+
+    std::vector<types::global_dof_index>
+    GrainBoundaryTies::collect(const DofTables     &dofs,
+                               const CohesiveForce &cohesive)
+    {
+      const MPI_Comm comm = dofs.dof_handler.get_communicator();
+      const unsigned int me = Utilities::MPI::this_mpi_process(comm);
+
+      // 1. Every facet to every rank (setup only; see the class docs).
+      std::vector<double> mine;
+      mine.reserve(facet_size * cohesive.facet_records().size());
+      for (const auto &rec : cohesive.facet_records())
+        {
+          for (unsigned int e = 0; e < 2; ++e)
+            for (unsigned int s = 0; s < 2; ++s)
+              {
+                const double N0 = rec.shape[e][s][0], N1 = rec.shape[e][s][1];
+                const bool   on_node =
+                  (std::abs(N0 - 1.) < 1e-12 && std::abs(N1) < 1e-12) ||
+                  (std::abs(N0) < 1e-12 && std::abs(N1 - 1.) < 1e-12);
+                AssertThrow(on_node,
+                            ExcMessage(
+                              "Activation = extrinsic ties coincident grain-"
+                              "boundary nodes, but the two sides of facet " +
+                              std::to_string(rec.facet_id) +
+                              " are refined differently (its end is not a "
+                              "node of both sides). Refine the specimen "
+                              "uniformly or use Activation = intrinsic."));
+              }
+          mine.push_back(double(rec.facet_id));
+          for (unsigned int s = 0; s < 2; ++s)
+            for (unsigned int a = 0; a < 2; ++a)
+              for (unsigned int c = 0; c < 2; ++c)
+                mine.push_back(double(rec.dofs[s][a][c]));
+          for (unsigned int e = 0; e < 2; ++e)
+            for (unsigned int s = 0; s < 2; ++s)
+              for (unsigned int a = 0; a < 2; ++a)
+                mine.push_back(std::round(rec.shape[e][s][a]));
+          mine.insert(mine.end(),
+                      {rec.point[0][0],
+                       rec.point[0][1],
+                       rec.point[1][0],
+                       rec.point[1][1],
+                       rec.normal[0],
+                       rec.normal[1],
+                       0.5 * rec.length});
+        }
+      const std::vector<std::vector<double>> gathered =
+        Utilities::MPI::all_gather(comm, mine);
+      std::vector<const double *> all;
+      for (const auto &v : gathered)
+        for (unsigned int i = 0; i < v.size(); i += facet_size)
+          all.push_back(&v[i]);
+      const auto dof_of = [](const double *f, unsigned int s, unsigned int a,
+                             unsigned int c) {
+        return static_cast<types::global_dof_index>(f[1 + 4 * s + 2 * a + c]);
+      };
+
+      // 2. Clusters: nodes (keyed by their x DoF) joined by points.
+      std::vector<types::global_dof_index> keys;
+      for (const double *f : all)
+        for (unsigned int s = 0; s < 2; ++s)
+          for (unsigned int a = 0; a < 2; ++a)
+            keys.push_back(dof_of(f, s, a, 0));
+      std::sort(keys.begin(), keys.end());
+      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+      const auto node = [&](const types::global_dof_index key) {
+        return static_cast<unsigned int>(
+          std::lower_bound(keys.begin(), keys.end(), key) - keys.begin());
+      };
+      std::vector<unsigned int>            parent(keys.size());
+      std::vector<types::global_dof_index> y_dof(keys.size());
+      std::vector<unsigned char>           on_point(keys.size(), 0);
+      std::iota(parent.begin(), parent.end(), 0u);
+      for (const double *f : all)
+        for (unsigned int e = 0; e < 2; ++e)
+          {
+            unsigned int n[2];
+            for (unsigned int s = 0; s < 2; ++s)
+              {
+                const unsigned int a = node_of_point(f + 9, e, s);
+                n[s]                 = node(dof_of(f, s, a, 0));
+                y_dof[n[s]]          = dof_of(f, s, a, 1);
+                on_point[n[s]]       = 1;
+              }
+            const unsigned int r0 = root(parent, n[0]), r1 = root(parent, n[1]);
+            if (r0 != r1)
+              parent[std::max(r0, r1)] = std::min(r0, r1);
+          }
+      // Every face node is a point of some facet (conforming facets).
+      for (unsigned int i = 0; i < keys.size(); ++i)
+        Assert(on_point[i], ExcInternalError());
+
+      // 3. Homes: the owner of the cluster's smallest x DoF (its root, as
+      // keys are sorted and roots are the smallest index).
+      AssertThrow(dofs.locally_owned.is_contiguous(),
+                  ExcMessage("GrainBoundaryTies: owned DoFs must be contiguous."));
+      const types::global_dof_index first =
+        dofs.locally_owned.n_elements() ? dofs.locally_owned.nth_index_in_set(0) : 0;
+      const std::vector<std::pair<types::global_dof_index, types::global_dof_index>>
+        ranges = Utilities::MPI::all_gather(
+          comm, std::make_pair(first, first + dofs.locally_owned.n_elements()));
+      const auto owner = [&](const types::global_dof_index i) {
+        for (unsigned int r = 0; r < ranges.size(); ++r)
+          if (i >= ranges[r].first && i < ranges[r].second)
+            return r;
+        Assert(false, ExcInternalError());
+        return 0u;
+      };
+      std::vector<unsigned int> cluster_of(keys.size());
+      std::vector<unsigned int> size_of(keys.size(), 0);
+      for (unsigned int i = 0; i < keys.size(); ++i)
+        {
+          cluster_of[i] = root(parent, i);
+          ++size_of[cluster_of[i]];
+        }
+      n_global_clusters  = 0;
+      global_max_cluster = 0;
+      for (unsigned int i = 0; i < keys.size(); ++i)
+        if (cluster_of[i] == i)
+          {
+            ++n_global_clusters;
+            global_max_cluster = std::max(global_max_cluster, size_of[i]);
+          }
+      n_global_points = 2 * all.size();
+
+      // 4. This rank's clusters, their members, points and facets.
+      std::vector<unsigned int> home_index(keys.size(),
+                                           numbers::invalid_unsigned_int);
+      std::vector<unsigned int> member_index(keys.size(),
+                                             numbers::invalid_unsigned_int);
+      cluster_offsets = {0};
+      members.clear();
+      owned_member_dofs.clear();
+      for (unsigned int i = 0; i < keys.size(); ++i)
+        if (cluster_of[i] == i && owner(keys[i]) == me)
+          {
+            home_index[i] = cluster_offsets.size() - 1;
+            cluster_offsets.push_back(0);
+          }
+      for (unsigned int i = 0; i < keys.size(); ++i)
+        {
+          if (dofs.locally_owned.is_element(keys[i]))
+            owned_member_dofs.insert(owned_member_dofs.end(), {keys[i], y_dof[i]});
+        }
+      // Members grouped by cluster, ascending keys within each.
+      {
+        std::vector<std::vector<unsigned int>> lists(cluster_offsets.size() - 1);
+        for (unsigned int i = 0; i < keys.size(); ++i)
+          if (home_index[cluster_of[i]] != numbers::invalid_unsigned_int)
+            lists[home_index[cluster_of[i]]].push_back(i);
+        for (unsigned int c = 0; c < lists.size(); ++c)
+          {
+            for (const unsigned int i : lists[c])
+              {
+                member_index[i] = members.size();
+                Member m{};
+                m.dof[0] = keys[i];
+                m.dof[1] = y_dof[i];
+                members.push_back(m);
+              }
+            cluster_offsets[c + 1] = members.size();
+          }
+      }
+      // Points of the home clusters, and the facets they need.
+      std::vector<std::array<unsigned int, 3>> found; // cluster, facet, e
+      for (unsigned int g = 0; g < all.size(); ++g)
+        for (unsigned int e = 0; e < 2; ++e)
+          {
+            const unsigned int a0 = node_of_point(all[g] + 9, e, 0);
+            const unsigned int n0 = node(dof_of(all[g], 0, a0, 0));
+            const unsigned int h  = home_index[cluster_of[n0]];
+            if (h != numbers::invalid_unsigned_int)
+              found.push_back({{h, g, e}});
+          }
+      std::sort(found.begin(), found.end(), [&](const auto &x, const auto &y) {
+        const double ix = all[x[1]][0], iy = all[y[1]][0];
+        return x[0] != y[0] ? x[0] < y[0] : (ix != iy ? ix < iy : x[2] < y[2]);
+      });
+      std::vector<unsigned int> facet_of_global(all.size(),
+                                                numbers::invalid_unsigned_int);
+      std::vector<unsigned int> needed;
+      for (const auto &x : found)
+        needed.push_back(x[1]);
+      std::sort(needed.begin(), needed.end());
+      needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+      std::sort(needed.begin(), needed.end(), [&](unsigned int x, unsigned int y) {
+        return all[x][0] < all[y][0];
+      });
+      facets.clear();
+      for (const unsigned int g : needed)
+        {
+          facet_of_global[g] = facets.size();
+          HomeFacet hf;
+          hf.facet_id = static_cast<std::uint64_t>(all[g][0]);
+          for (unsigned int i = 0; i < 8; ++i)
+            {
+              hf.dofs[i]  = static_cast<types::global_dof_index>(all[g][1 + i]);
+              hf.shape[i] = all[g][9 + i];
+            }
+          for (unsigned int i = 0; i < 7; ++i)
+            hf.geometry[i] = all[g][17 + i];
+          facets.push_back(hf);
+        }
+      points.clear();
+      point_offsets.assign(cluster_offsets.size(), 0);
+      cluster_points.clear();
+      for (const auto &x : found)
+        {
+          const double *f = all[x[1]];
+          Point         p;
+          p.facet   = facet_of_global[x[1]];
+          p.e       = x[2];
+          p.cluster = x[0];
+          for (unsigned int s = 0; s < 2; ++s)
+            p.node[s] =
+              member_index[node(dof_of(f, s, node_of_point(f + 9, x[2], s), 0))];
+          p.weight  = f[23];
+          p.penalty = 0;
+          cluster_points.push_back(points.size());
+          points.push_back(p);
+          ++point_offsets[x[0] + 1];
+        }
+      std::partial_sum(point_offsets.begin(), point_offsets.end(), point_offsets.begin());
+
+      std::vector<types::global_dof_index> extra;
+      for (const auto &hf : facets)
+        extra.insert(extra.end(), hf.dofs.begin(), hf.dofs.end());
+      std::sort(extra.begin(), extra.end());
+      extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
+      return extra;
+    }
+
+    void
+    GrainBoundaryTies::reinit(
+      const DofTables                                   &dofs,
+      const Materials::CohesiveTriangular::Parameters   &law,
+      const Materials::FacetStrengthSampler::Parameters &strength,
+      const VectorType                                  &mass,
+      const double                                       time_step)
+    {
+      AssertThrow(time_step > 0., ExcMessage("GrainBoundaryTies: need dt > 0."));
+      dof_tables    = &dofs;
+      cohesive_law  = std::make_unique<const CohesiveTriangular>(law);
+      extrinsic_law = std::make_unique<const CohesiveExtrinsic>(*cohesive_law);
+      const Materials::FacetStrengthSampler sampler(strength);
+
+      facet_law.resize(facets.size());
+      facet_indices.resize(8 * facets.size());
+      for (unsigned int k = 0; k < facets.size(); ++k)
+        {
+          facet_law[k] = cohesive_law->facet(sampler.sample(facets[k].facet_id));
+          for (unsigned int i = 0; i < 8; ++i)
+            facet_indices[8 * k + i] = dofs.local_index(facets[k].dofs[i]);
+        }
+      for (auto &m : members)
+        for (unsigned int c = 0; c < 2; ++c)
+          {
+            m.local[c]     = dofs.local_index(m.dof[c]);
+            m.mass[c]      = mass.local_element(m.local[c]);
+            m.tie_force[c] = 0;
+            AssertThrow(m.mass[c] > 0.,
+                        ExcMessage("GrainBoundaryTies: a grain-boundary node "
+                                   "without mass (a periodic slave?)."));
+          }
+      owned_member_local.clear();
+      for (const auto i : owned_member_dofs)
+        owned_member_local.push_back(dofs.local_index(i));
+
+      // Penalty: Gershgorin rows of M^{-1/2} K M^{-1/2} per unit stiffness,
+      // per node and component; k_p = 1/(Δt² max R) over the point's rows.
+      std::vector<double> rows(2 * members.size(), 0.);
+      for (const auto &p : points)
+        for (unsigned int c = 0; c < 2; ++c)
+          {
+            const double i0 = 1. / std::sqrt(members[p.node[0]].mass[c]);
+            const double i1 = 1. / std::sqrt(members[p.node[1]].mass[c]);
+            rows[2 * p.node[0] + c] += p.weight * i0 * (i0 + i1);
+            rows[2 * p.node[1] + c] += p.weight * i1 * (i0 + i1);
+          }
+      for (auto &p : points)
+        {
+          double r = 0;
+          for (unsigned int s = 0; s < 2; ++s)
+            for (unsigned int c = 0; c < 2; ++c)
+              r = std::max(r, rows[2 * p.node[s] + c]);
+          p.penalty = 1. / (time_step * time_step * r);
+        }
+
+      state_old.assign(points.size(), CohesiveExtrinsic::State());
+      state_new = state_old;
+      label.assign(members.size(), 0);
+      tributary.assign(members.size(), 0.);
+      retied.assign(cluster_offsets.size() - 1, 0);
+      dofs.initialize_vector(correction);
+      retie_dissipation = 0;
+    }
+
+    void
+    GrainBoundaryTies::label_groups(const unsigned int c)
+    {
+      const unsigned int m0 = cluster_offsets[c], m1 = cluster_offsets[c + 1];
+      for (unsigned int m = m0; m < m1; ++m)
+        {
+          label[m]     = m;
+          tributary[m] = 0;
+        }
+      for (unsigned int j = point_offsets[c]; j < point_offsets[c + 1]; ++j)
+        {
+          const unsigned int q = cluster_points[j];
+          if (state_old[q].mode != CohesiveExtrinsic::Mode::tied)
+            continue;
+          const Point &p = points[q];
+          tributary[p.node[0]] += p.weight;
+          tributary[p.node[1]] += p.weight;
+          const unsigned int keep = label[p.node[0]], drop = label[p.node[1]];
+          if (keep != drop)
+            for (unsigned int m = m0; m < m1; ++m)
+              if (label[m] == drop)
+                label[m] = keep;
+        }
+    }
+
+    void
+    GrainBoundaryTies::tie_velocities(VectorType  &v,
+                                      VectorType  *u,
+                                      const double dt,
+                                      const Stage  stage)
+    {
+      Assert(dof_tables != nullptr, ExcMessage("Call reinit() first."));
+      v.update_ghost_values();
+      const unsigned int n_clusters = cluster_offsets.size() - 1;
+      for (unsigned int c = 0; c < n_clusters; ++c)
+        {
+          label_groups(c);
+          const unsigned int m0 = cluster_offsets[c], m1 = cluster_offsets[c + 1];
+          if (stage != Stage::after_prediction)
+            for (unsigned int m = m0; m < m1; ++m)
+              members[m].tie_force[0] = members[m].tie_force[1] = 0;
+          for (unsigned int m = m0; m < m1; ++m)
+            {
+              // Each group once, from its first member.
+              bool first = true;
+              for (unsigned int k = m0; k < m && first; ++k)
+                first = label[k] != label[m];
+              if (!first)
+                continue;
+              unsigned int size = 0;
+              for (unsigned int k = m; k < m1; ++k)
+                size += label[k] == label[m];
+              if (size < 2)
+                continue;
+              for (unsigned int comp = 0; comp < 2; ++comp)
+                {
+                  double p = 0, mass = 0;
+                  for (unsigned int k = m; k < m1; ++k)
+                    if (label[k] == label[m])
+                      {
+                        p += members[k].mass[comp] *
+                             v.local_element(members[k].local[comp]);
+                        mass += members[k].mass[comp];
+                      }
+                  const double v_g = p / mass;
+                  for (unsigned int k = m; k < m1; ++k)
+                    if (label[k] == label[m])
+                      {
+                        const double dv =
+                          v_g - v.local_element(members[k].local[comp]);
+                        correction.local_element(members[k].local[comp]) = dv;
+                        if (stage == Stage::after_correction)
+                          {
+                            members[k].tie_force[comp] =
+                              members[k].mass[comp] * dv / (0.5 * dt);
+                            if (retied[c])
+                              retie_dissipation +=
+                                0.5 * members[k].mass[comp] * dv * dv;
+                          }
+                      }
+                }
+            }
+          if (stage == Stage::after_correction)
+            retied[c] = 0;
+        }
+      correction.compress(VectorOperation::add);
+      for (const unsigned int i : owned_member_local)
+        {
+          const double dv = correction.local_element(i);
+          v.local_element(i) += dv;
+          if (u != nullptr && stage == Stage::after_prediction)
+            u->local_element(i) += dt * dv;
+          correction.local_element(i) = 0;
+        }
+    }
+
+    CohesiveForce::Sums
+    GrainBoundaryTies::add_forces(const VectorType &u, VectorType &f)
+    {
+      using Mode = CohesiveExtrinsic::Mode;
+      CohesiveForce::Sums sums;
+      double              uk[8];
+      FacetKinematics     kin;
+      const unsigned int  n_clusters = cluster_offsets.size() - 1;
+      for (unsigned int c = 0; c < n_clusters; ++c)
+        {
+          label_groups(c); // tributaries of the tied points
+          for (unsigned int j = point_offsets[c]; j < point_offsets[c + 1]; ++j)
+            {
+              const unsigned int  q   = cluster_points[j];
+              const Point        &p   = points[q];
+              const unsigned int *idx = &facet_indices[8 * p.facet];
+              const double       *N   = facets[p.facet].shape.data();
+              const double       *geo = facets[p.facet].geometry.data();
+              for (unsigned int i = 0; i < 8; ++i)
+                uk[i] = u.local_element(idx[i]);
+              facet_kinematics(uk, N, geo, kin);
+              CohesiveTriangular::Input in;
+              in.opening = kin.jump[p.e] * kin.n;
+              in.slip    = kin.jump[p.e] * kin.t;
+
+              CohesiveExtrinsic::State start = state_old[q];
+              if (start.mode == Mode::tied)
+                {
+                  // Traction on side 1 from both ends' tie forces.
+                  const Member &X = members[p.node[0]], &Y = members[p.node[1]];
+                  Tensor<1, 2>  T;
+                  for (unsigned int comp = 0; comp < 2; ++comp)
+                    T[comp] = 0.5 * (X.tie_force[comp] / tributary[p.node[0]] -
+                                     Y.tie_force[comp] / tributary[p.node[1]]);
+                  extrinsic_law->release(facet_law[p.facet], in, T * kin.n, T * kin.t, start);
+                }
+              CohesiveTriangular::Output out;
+              extrinsic_law->update(
+                facet_law[p.facet], in, start, state_new[q], out, p.penalty);
+              if (start.mode == Mode::opening && state_new[q].mode == Mode::tied)
+                retied[c] = 1;
+
+              const double w = p.weight;
+              if (out.normal_traction != 0. || out.tangential_traction != 0.)
+                {
+                  const Tensor<1, 2> T = (out.normal_traction * w) * kin.n +
+                                         (out.tangential_traction * w) * kin.t;
+                  for (unsigned int a = 0; a < 2; ++a)
+                    for (unsigned int comp = 0; comp < 2; ++comp)
+                      {
+                        f.local_element(idx[2 * a + comp]) += T[comp] * N[4 * p.e + a];
+                        f.local_element(idx[4 + 2 * a + comp]) -=
+                          T[comp] * N[4 * p.e + 2 + a];
+                      }
+                }
+              sums.stored_energy += out.stored_energy * w;
+              sums.dissipated_energy += out.dissipated_energy * w;
+              sums.friction_work += out.friction_work * w;
+              if (out.status == CohesiveTriangular::Status::softening)
+                sums.softening_length += w;
+              else if (out.status == CohesiveTriangular::Status::failed)
+                sums.failed_length += w;
+              if (p.e == 0)
+                {
+                  sums.n_softening += out.status == CohesiveTriangular::Status::softening;
+                  sums.n_failed += out.status == CohesiveTriangular::Status::failed;
+                }
+            }
+        }
+      sums.dissipated_energy += retie_dissipation;
+      return sums;
+    }
+
+    GrainBoundaryTies::Statistics
+    GrainBoundaryTies::statistics() const
+    {
+      Assert(dof_tables != nullptr, ExcMessage("Call reinit() first."));
+      const MPI_Comm comm = dof_tables->dof_handler.get_communicator();
+      double         lo = std::numeric_limits<double>::max(), hi = 0;
+      for (const auto &p : points)
+        {
+          lo = std::min(lo, p.penalty);
+          hi = std::max(hi, p.penalty);
+        }
+      Statistics s;
+      s.n_clusters       = n_global_clusters;
+      s.n_points         = n_global_points;
+      s.max_cluster_size = global_max_cluster;
+      s.min_penalty      = Utilities::MPI::min(lo, comm);
+      s.max_penalty      = Utilities::MPI::max(hi, comm);
+      return s;
+    }
+
+    std::vector<CohesiveForce::PointStatus>
+    GrainBoundaryTies::point_statuses() const
+    {
+      using Mode = CohesiveExtrinsic::Mode;
+      std::vector<CohesiveForce::PointStatus> records;
+      for (unsigned int q = 0; q < points.size(); ++q)
+        {
+          const auto  &f    = facet_law[points[q].facet];
+          const auto  &s    = state_old[q];
+          const double G_IC = 0.5 * f.max_traction * f.critical_opening;
+          records.push_back(
+            {facets[points[q].facet].facet_id,
+             points[q].e,
+             (CohesiveExtrinsic::dissipated_energy(G_IC, s.lambda_max) -
+              s.returned_energy) /
+               G_IC,
+             s.lambda_max,
+             s.mode == Mode::failed ? 2u : (s.lambda_max > 0. ? 1u : 0u)});
+        }
+      return records;
+    }
+  } // namespace Physics
+} // namespace GrainShear
