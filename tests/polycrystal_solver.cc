@@ -43,49 +43,13 @@
 #include <iomanip>
 #include <sstream>
 
+#include "polycrystal_runs.h"
 #include "simulation.h"
 #include "tests.h"
 
 namespace
 {
   using Row = GrainShear::Output::HistoryRow;
-
-  std::string
-  setup(const std::string &specimen_mesh,
-        const double       V0,
-        const double       T_max,
-        const double       k0,
-        const std::string &bottom,
-        const double       end_time_us,
-        const std::string &directory)
-  {
-    std::ostringstream s;
-    s << "subsection Geometry\n subsection Stack\n  set Width = 8\n"
-         "  set Specimen height = 20\n  set Anvil layer height = 5\n"
-         "  set Element size = 0.5\n  set Maximum element size = 0.5\n"
-         "  set Flyer = false\n  set Target interface = contact\n"
-         "  set Specimen mesh = "
-      << specimen_mesh
-      << "\n end\n subsection Polycrystal\n  set Mean grain size = 2\n"
-         "  set Element size = 1\n  set Seed = 1\n end\nend\n"
-         "subsection Materials\n subsection Ceramic\n  set Model = isotropic\n"
-         " end\n subsection Grain boundaries\n"
-         "  set Strength distribution = fixed\n  set Maximum traction = "
-      << T_max << "\n  set Fracture toughness = 1.7\n  set Initial stiffness = "
-      << k0
-      << "\n end\nend\n"
-         "subsection Loading\n set Impact velocity = "
-      << V0
-      << "\n set Pressure-shear angle = 0\n set Top boundary = free\n"
-         " set Bottom boundary = "
-      << bottom
-      << "\nend\nsubsection Physics\n subsection Heat\n  set Model = off\n"
-         " end\nend\nsubsection Solver\n subsection Time stepping\n"
-         "  set End time = "
-      << end_time_us << "\n end\nend\n";
-    return GrainShearTests::elastic_steel() + s.str() +
-           GrainShearTests::quiet_output(directory, 1e-5);
-  }
 
   /// Time (s) at which the rear velocity falls back through half its plateau.
   double
@@ -125,7 +89,7 @@ main(int argc, char **argv)
   // (a) wave speed.
   double     plateau_s, plateau_stiff, plateau_soft;
   const auto rows_s = GrainShearTests::run_simulation(
-    setup("structured", 20, 5, 2e4, "absorbing", 0.006, "output_wave_s"));
+    GrainShearTests::polycrystal_run("structured", 20, 5, 2e4, "absorbing", 0.006, "output_wave_s"));
   const double t_s = release_arrival(rows_s, plateau_s);
   double       total_length = 0;
   bool         intact       = true;
@@ -135,11 +99,11 @@ main(int argc, char **argv)
                      0.;
   };
   const auto rows_stiff = GrainShearTests::run_simulation(
-    setup("polycrystal", 20, 5, 2e4, "absorbing", 0.006, "output_wave_p1"),
+    GrainShearTests::polycrystal_run("polycrystal", 20, 5, 2e4, "absorbing", 0.006, "output_wave_p1"),
     nullptr,
     inspect);
   const auto rows_soft = GrainShearTests::run_simulation(
-    setup("polycrystal", 20, 5, 5e3, "absorbing", 0.006, "output_wave_p2"));
+    GrainShearTests::polycrystal_run("polycrystal", 20, 5, 5e3, "absorbing", 0.006, "output_wave_p2"));
   for (const auto *rows : {&rows_stiff, &rows_soft})
     intact = intact && rows->back().n_failed_facets == 0 &&
              rows->back().cracked_fraction_softening == 0;
@@ -181,7 +145,7 @@ main(int argc, char **argv)
   const double G_IC     = 1.7e6 * 1.7e6 * (1 - 0.178 * 0.178) / 473.1e9;
   unsigned int n_facets = 0;
   const auto   rows     = GrainShearTests::run_simulation(
-    setup("polycrystal", V0, 0.5, 2e4, "free", 0.006, "output_spall"),
+    GrainShearTests::polycrystal_run("polycrystal", V0, 0.5, 2e4, "free", 0.006, "output_spall"),
     nullptr,
     [&](const GrainShear::Solver::TimeLoop &loop) {
       total_length = loop.cohesive_force().total_length();

@@ -24,6 +24,12 @@ namespace GrainShear
     }
 
     double
+    CohesiveExtrinsic::regularization(const CohesiveTriangular::Facet &facet) const
+    {
+      return std::min(facet.lambda_cr, law.parameters.lambda_cr);
+    }
+
+    double
     CohesiveExtrinsic::strength(const CohesiveTriangular::Facet &facet,
                                 const State                     &s) const
     {
@@ -61,9 +67,10 @@ namespace GrainShear
       return true;
     }
 
-    // Eqs. 1-2 with λ_cr = 0 from the episode's reference, rigid unloading,
-    // and the intrinsic law's failed branch with the penalty stiffness; see
-    // the class documentation.
+    // Eqs. 1-2 with λ_cr → 0 from the episode's reference, the secant
+    // unloading of Fig. 2 where the step resolves it, rigid unloading where
+    // not, and the intrinsic law's failed branch with the penalty stiffness;
+    // see the class documentation.
     void
     CohesiveExtrinsic::update(const CohesiveTriangular::Facet &facet,
                               const CohesiveTriangular::Input &in,
@@ -84,11 +91,15 @@ namespace GrainShear
 
       now = old;
       out = CohesiveTriangular::Output();
+      // Recoverable energy of the secant at the episode's maximum, where the
+      // secant is an explicit spring stable at this step (else 0).
+      double elastic_at_max = 0.;
       if (old.mode == Mode::opening)
         {
           // z: the scaled jump since release plus the virtual offset
           // λ_cr d (the intrinsic peak along the release direction).
-          const double rho_0 = facet.lambda_cr;
+          const double r     = law.parameters.critical_slip_ratio;
+          const double rho_0 = regularization(facet);
           const double z_a =
             std::max(in.opening - old.reference_opening, 0.) / delta_n +
             rho_0 * old.direction_a;
@@ -96,13 +107,30 @@ namespace GrainShear
             xi * (in.slip - old.reference_slip) / delta_t + rho_0 * old.direction_b;
           const double z     = std::sqrt(z_a * z_a + z_b * z_b);
           const double z_max = old.lambda_max - old.episode_start + rho_0;
-          if (z < z_max - rho_0)
+          const double T_old = T_max * (1. - old.lambda_max);
+          // The secant T/|z|_max per unit λ, stable as an explicit spring if
+          // its largest slope (normal or tangential) is below k_p.
+          const auto stable = [&](const double T, const double zm) {
+            return T / zm / delta_n * std::max(1., xi * xi / (r * r)) <=
+                   penalty_stiffness;
+          };
+          if (z < z_max && stable(T_old, z_max))
             {
-              // Unloaded by more than the band: rigid from here. The
-              // plateau gave back T (z_max − z) δ_n of the work absorbed.
+              // Fig. 2: unloading towards the origin of the episode.
+              const double S          = T_old / z_max;
+              out.normal_traction     = S * z_a + T_contact;
+              out.tangential_traction = xi / r * S * z_b;
+              elastic_at_max = 0.5 * S * delta_n * (z_max * z_max - rho_0 * rho_0);
+              out.stored_energy =
+                psi_contact + 0.5 * S * delta_n * (z * z - rho_0 * rho_0);
+            }
+          else if (z < z_max - rho_0)
+            {
+              // Unloaded by more than the band with a secant too stiff for
+              // the step: rigid from here. The plateau gave back
+              // T (z_max − z) δ_n of the work absorbed.
               now.mode = Mode::tied;
-              now.returned_energy +=
-                T_max * (1. - old.lambda_max) * (z_max - z) * delta_n;
+              now.returned_energy += T_old * (z_max - z) * delta_n;
             }
           else
             {
@@ -113,14 +141,16 @@ namespace GrainShear
               else
                 {
                   const double T = T_max * (1. - now.lambda_max);
+                  const double z_top = now.lambda_max - old.episode_start + rho_0;
                   out.normal_traction = T * z_a / z + T_contact;
-                  out.tangential_traction =
-                    xi / law.parameters.critical_slip_ratio * T * z_b / z;
-                  // The plateau's potential, ≤ 0 inside the band.
-                  out.stored_energy =
-                    psi_contact + T * delta_n *
-                                    (z - (now.lambda_max -
-                                          old.episode_start + rho_0));
+                  out.tangential_traction = xi / r * T * z_b / z;
+                  if (stable(T, z_top))
+                    elastic_at_max =
+                      0.5 * T / z_top * delta_n * (z_top * z_top - rho_0 * rho_0);
+                  // The secant's energy on the envelope, or the plateau's
+                  // potential (≤ 0) inside the band.
+                  out.stored_energy = psi_contact + elastic_at_max +
+                                      T * delta_n * (z - z_top);
                 }
             }
         }
@@ -148,8 +178,8 @@ namespace GrainShear
             old.friction_work + std::abs(T_t) * std::abs(s - s_old);
         }
 
-      out.dissipated_energy =
-        dissipated_energy(G_IC, now.lambda_max) - now.returned_energy;
+      out.dissipated_energy = dissipated_energy(G_IC, now.lambda_max) -
+                              now.returned_energy - elastic_at_max;
       out.friction_work     = now.friction_work;
       out.damage            = out.dissipated_energy / G_IC;
       out.status            = now.mode == Mode::failed ?

@@ -12,12 +12,12 @@ namespace GrainShear
     /**
      * The extrinsic limit λ_cr → 0 of the triangular law of Sec. 2.1
      * (Eqs. 1-2, Fig. 2): a point of a grain boundary is rigid (tied) until
-     * its traction reaches T_max, then softens linearly from T_max at zero
-     * opening to zero at λ = 1, with the same δ_n = 2 G_IC/T_max and so the
-     * same area G_IC (the paper's "the interface between bodies is intact
-     * until the interface traction reaches the maximum value T_max"). A point
-     * law: no mesh, no MPI. The tie itself (who is held to whom, the traction
-     * it carries) is Physics::GrainBoundaryTies'.
+     * its traction reaches T_max, then softens linearly from T_max to zero
+     * over the critical opening δ_n = 2 G_IC/T_max, so with the same area
+     * G_IC (the paper's "the interface between bodies is intact until the
+     * interface traction reaches the maximum value T_max"). A point law: no
+     * mesh, no MPI. The tie itself (who is held to whom, the traction it
+     * carries) is Physics::GrainBoundaryTies'.
      *
      * <h3>Release (derived from Eqs. 1-2)</h3>
      * With a = ⟨u_n⟩/δ_n, b = ξ u_t/δ_t, λ = √(a² + b²) and T(λ) the
@@ -37,56 +37,58 @@ namespace GrainShear
      * and the direction of its tie traction in the scaled plane,
      * d = (⟨T_n⟩, r T_t/ξ)/T_eff, and is placed where the intrinsic law
      * would be at its peak along d: the scaled vector
-     *   z = (⟨u_n − s_n⟩/δ_n, ξ (u_t − s_t)/δ_t) + λ_cr d
-     * starts at |z| = λ_cr (λ_cr of the facet, CohesiveTriangular::facet()),
-     * and λ_d = λ_0 + |z| − λ_cr (λ_0 the λ_d at release). The tractions are
-     * Eqs. 1-2 with their rising branch replaced by the tie and the same
-     * G_IC: along z, of effective value T_max (1 − λ_d),
-     *   T_n = T_max (1 − λ_d) z_a/|z|,   T_t = (ξ/r) T_max (1 − λ_d) z_b/|z|.
-     * So the first traction after release is the tie traction's direction at
+     *   z = (⟨u_n − s_n⟩/δ_n, ξ (u_t − s_t)/δ_t) + λ_r d
+     * starts at |z| = λ_r, λ_r = min(λ_cr of the facet, Critical lambda)
+     * (regularization(); 0.01 by default, at most the intrinsic peak), and
+     * λ_d = λ_0 + |z|_max − λ_r (λ_0 the λ_d at release). On the envelope
+     * the tractions are Eqs. 1-2 with their rising branch replaced by the
+     * tie and the same G_IC: along z, of effective value T_max (1 − λ_d),
+     *   T_n = T_max (1 − λ_d) z_a/|z|,   T_t = (ξ/r) T_max (1 − λ_d) z_b/|z|,
+     * zero when the opening since release reaches δ_n (δ_t/ξ in mode II). So
+     * the first traction after release is the tie traction's direction at
      * magnitude T_max: continuous in magnitude and direction, as Papoulia et
      * al. (2003) require (without the offset the direction would jump to
      * that of the first, arbitrary, opening increment). The work done is
-     * δ_n ∫ T d|z|, so a monotonic path dissipates
-     *   D(λ_d) = G_IC (2 λ_d − λ_d²)   (G_IC at λ_d = 1),
-     * in mode I, II or mixed: the λ_cr → 0 limit of the intrinsic law's
-     * dissipation, whatever λ_cr the offset uses.
+     * δ_n ∫ T d|z|: a monotonic path absorbs Φ(λ_d) = G_IC (2 λ_d − λ_d²),
+     * G_IC at failure, in mode I, II or mixed, whatever λ_r is.
      *
-     * <h3>Unloading: rigid, not elastic (choice made here)</h3>
-     * Fig. 2 unloads towards the origin with the secant T(λ_d)/(λ_d δ_n),
-     * which is unbounded as λ_d → 0: at the bulk time step an explicit spring
-     * that stiff is unstable, and any stable (softer) spring would have to be
-     * preloaded at release, creating up to ½ T_max²/k of energy per unit
-     * length (several G_IC at the bulk-stable k ≈ M/h). So a point that
-     * unloads is tied again, rigid at its current jump, which it then keeps
-     * (a residual opening below λ_d δ_n: at most δ_n, or δ_t/ξ in shear),
-     * and is released again when its tie traction reaches T_max (1 − λ_d),
-     * in any direction, starting a new episode from there (λ_0 = λ_d, s the
-     * current jump, d the new tie traction's direction).
+     * <h3>Unloading (choice made here)</h3>
+     * Fig. 2 unloads towards the origin with the secant S = T(λ_d)/|z|_max,
+     * a spring of slope S/δ_n (times ξ²/r² in shear) that grows without bound
+     * as the opening since release goes to 0. Where that slope is below the
+     * penalty stiffness k_p, which the caller chooses as the stiffest spring
+     * the time step takes (Physics::GrainBoundaryTies), the point unloads and
+     * reloads along the secant towards the origin of z, as in Fig. 2, with
+     * the recoverable energy ½ S δ_n (|z|² − λ_r²) (never more than the work
+     * done since release, so no energy is created). Where it is stiffer
+     * (barely opened points; at the bulk step with the defaults, those below
+     * λ_d ≈ 0.7 at h = 0.5 µm), an explicit spring would be unstable and any
+     * softer one would have to be preloaded at release, creating energy: the
+     * point is tied again instead, rigid at its current jump (a residual
+     * opening below λ_d δ_n), and released again when its tie traction
+     * reaches T_max (1 − λ_d), in any direction, starting a new episode from
+     * there (λ_0 = λ_d, s the current jump, d the new tie traction's
+     * direction). Such a point, unlike Fig. 2, accumulates damage along a
+     * reversed path (a full reversal costs what the same opening forward
+     * would).
      *
-     * Unloading means |z| has fallen back by more than a band of λ_cr below
-     * its maximum. Inside the band the traction keeps its value T_max
-     * (1 − λ_d) along z (a plateau: back and forth inside it is conservative,
-     * the potential T_max (1 − λ_d) δ_n (|z| − |z|_max) ≤ 0 is the stored
-     * energy), so the high-frequency jitter of the nodes does not tie and
-     * release a point every step (without the band the mode-I bar of the
-     * tests lost 5 % of G_IC to that). What the plateau gave back before a
-     * point is tied again is subtracted from its dissipation (State::
-     * returned_energy), so D + stored is the work done on the point.
-     *
-     * Monotonic paths are those of Eqs. 1-2 exactly; a reversed path
-     * accumulates damage along its length (a full reversal costs what the
-     * same opening forward would) where Fig. 2 would first travel elastically
-     * through the origin. Nothing is stored in a tie.
+     * It is tied again only once |z| has fallen back by more than a band of
+     * λ_r below its maximum; inside the band the traction keeps its value
+     * T_max (1 − λ_d) along z (a plateau: back and forth inside it is
+     * conservative, the potential T_max (1 − λ_d) δ_n (|z| − |z|_max) ≤ 0 is
+     * stored energy), so the high-frequency jitter of the nodes does not tie
+     * and release a point every step (without the band the mode-I bar of
+     * the tests lost 5 % of G_IC to that). What the plateau gave back before
+     * a point is tied again is subtracted from its dissipation
+     * (State::returned_energy), so that dissipated plus stored energy is the
+     * work done on the point.
      *
      * <h3>Compression and failed points</h3>
      * A tied point is rigid in compression too. A released point (opening or
      * failed) resists interpenetration u_n < 0 with a penalty
      * T_n = k_p u_n, and a failed one (λ_d ≥ 1) carries Coulomb friction
      * (coefficient μ) by the same return mapping as the intrinsic law, with
-     * the sticking stiffness k_p. k_p is the caller's (the solver chooses it
-     * so that the springs do not lower the bulk time step); the law only uses
-     * it.
+     * the sticking stiffness k_p.
      */
     class CohesiveExtrinsic
     {
@@ -129,6 +131,11 @@ namespace GrainShear
       effective_traction(const double normal_traction,
                          const double tangential_traction) const;
 
+      /// λ_r = min(λ_cr of @p facet, Parameters::lambda_cr): the offset of
+      /// the release point and the width of the unloading band (in λ).
+      double
+      regularization(const CohesiveTriangular::Facet &facet) const;
+
       /// T_max (1 − λ_d)⁺: the effective traction that releases @p s.
       double
       strength(const CohesiveTriangular::Facet &facet, const State &s) const;
@@ -149,10 +156,11 @@ namespace GrainShear
       /**
        * The point law of a point, for jump @p in: from @p old the new history
        * @p now and the tractions and energies @p out (tied points: zero
-       * traction, the tie carries it). An opening point whose |z| decreases
-       * comes back tied (now.mode == Mode::tied) with zero traction.
-       * @p penalty_stiffness k_p (Pa/m, > 0) for compression and friction.
-       * @p old and @p now must not alias.
+       * traction, the tie carries it). An opening point that unloads past
+       * the band with a secant stiffer than @p penalty_stiffness comes back
+       * tied (now.mode == Mode::tied) with zero traction. k_p (Pa/m, > 0):
+       * the stiffest explicit spring the caller's step takes, for the secant
+       * test, compression and friction. @p old and @p now must not alias.
        */
       void
       update(const CohesiveTriangular::Facet  &facet,
