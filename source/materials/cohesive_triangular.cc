@@ -69,6 +69,15 @@ namespace GrainShear
                         "0",
                         dealii::Patterns::Double(0.),
                         "Coulomb mu on failed facets (0: frictionless).");
+      prm.declare_entry(
+        "Minimum critical opening",
+        "0",
+        dealii::Patterns::Double(0.),
+        "delta_min (nm): floor on delta_n = 2 G_IC/T_max; a facet below it "
+        "gets delta_n = delta_min (G_IC raised, T_max kept). 0: the draws as "
+        "they come. Independent Weibull T_max and K_IC (m = 3, Sec. 4) put "
+        "2 % of the facets below 0.2 nm, an interatomic distance "
+        "(doc/cohesive.md).");
     }
 
     void
@@ -87,6 +96,8 @@ namespace GrainShear
       initial_stiffness    = prm.get_double("Initial stiffness") * 1e15;
       max_lambda_cr        = prm.get_double("Maximum critical lambda");
       friction_coefficient = prm.get_double("Friction coefficient");
+      minimum_critical_opening =
+        prm.get_double("Minimum critical opening") * 1e-9;
     }
 
     CohesiveTriangular::CohesiveTriangular(const Parameters &parameters)
@@ -132,7 +143,9 @@ namespace GrainShear
       f.max_traction = strength.max_traction;
       // Area of the triangle of Fig. 2, ½ T_max δ_n, equals G_IC.
       f.critical_opening =
-        2. * fracture_energy(strength.fracture_toughness) / f.max_traction;
+        std::max(2. * fracture_energy(strength.fracture_toughness) /
+                   f.max_traction,
+                 parameters.minimum_critical_opening);
       f.lambda_cr         = parameters.lambda_cr;
       f.stiffness_limited = false;
       if (parameters.initial_stiffness > 0.)
@@ -280,6 +293,11 @@ namespace GrainShear
           << " GPa/um (lambda_cr <= " << parameters.max_lambda_cr << ")";
       else
         s << "lambda_cr = " << parameters.lambda_cr;
+      if (parameters.minimum_critical_opening > 0.)
+        s << ", delta_n >= " << parameters.minimum_critical_opening * 1e9 << " nm";
+      s << ", activation "
+        << (parameters.activation == Activation::extrinsic ? "extrinsic" :
+                                                              "intrinsic");
       s << ", mu (failed facets) = " << parameters.friction_coefficient
         << ", G_IC from E = " << parameters.youngs_modulus / 1e9
         << " GPa, nu = " << parameters.poisson_ratio;

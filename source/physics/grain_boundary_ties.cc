@@ -334,6 +334,15 @@ namespace GrainShear
       state_new = state_old;
       label.assign(members.size(), 0);
       tributary.assign(members.size(), 0.);
+      unsigned int largest = 1;
+      for (unsigned int c = 0; c + 1 < cluster_offsets.size(); ++c)
+        largest = std::max(largest, cluster_offsets[c + 1] - cluster_offsets[c]);
+      potential.assign(2 * members.size(), 0.);
+      group_position.assign(members.size(), 0);
+      group_nodes.assign(largest, 0);
+      laplacian.assign(largest * largest, 0.);
+      work.assign(largest * largest, 0.);
+      rhs.assign(largest, 0.);
       retied.assign(cluster_offsets.size() - 1, 0);
       dofs.initialize_vector(correction);
       retie_dissipation = 0;
@@ -361,6 +370,72 @@ namespace GrainShear
             for (unsigned int m = m0; m < m1; ++m)
               if (label[m] == drop)
                 label[m] = keep;
+        }
+    }
+
+    // The tie forces of each group split among its tied points as springs
+    // of one stiffness per unit length would carry them: the point forces
+    // w_e (φ_X − φ_Y) with L φ = F, L the graph Laplacian of the group
+    // weighted by the points' weights, one node grounded (Σ F = 0). This
+    // minimizes Σ |force_e|²/w_e under equilibrium; for a node pair it is
+    // F_X/W on every point, at a triple junction it resolves the cycle.
+    void
+    GrainBoundaryTies::distribute_tie_forces(const unsigned int c)
+    {
+      const unsigned int m0 = cluster_offsets[c], m1 = cluster_offsets[c + 1];
+      for (unsigned int m = m0; m < m1; ++m)
+        potential[2 * m] = potential[2 * m + 1] = 0;
+      for (unsigned int m = m0; m < m1; ++m)
+        {
+          if (label[m] != m) // each group once, from its root
+            continue;
+          unsigned int n = 0;
+          for (unsigned int k = m0; k < m1; ++k)
+            if (label[k] == m)
+              {
+                group_position[k] = n;
+                group_nodes[n++]  = k;
+              }
+          if (n < 2)
+            continue;
+          std::fill(laplacian.begin(), laplacian.begin() + n * n, 0.);
+          for (unsigned int j = point_offsets[c]; j < point_offsets[c + 1]; ++j)
+            {
+              const Point &p = points[cluster_points[j]];
+              if (state_old[cluster_points[j]].mode !=
+                    CohesiveExtrinsic::Mode::tied ||
+                  label[p.node[0]] != m)
+                continue;
+              const unsigned int a = group_position[p.node[0]];
+              const unsigned int b = group_position[p.node[1]];
+              laplacian[a * n + a] += p.weight;
+              laplacian[b * n + b] += p.weight;
+              laplacian[a * n + b] -= p.weight;
+              laplacian[b * n + a] -= p.weight;
+            }
+          // Node 0 grounded: Gaussian elimination on rows/columns 1..n-1
+          // (symmetric positive definite for a connected group).
+          for (unsigned int comp = 0; comp < 2; ++comp)
+            {
+              for (unsigned int i = 1; i < n; ++i)
+                rhs[i] = members[group_nodes[i]].tie_force[comp];
+              std::copy(laplacian.begin(), laplacian.begin() + n * n, work.begin());
+              for (unsigned int i = 1; i < n; ++i)
+                for (unsigned int r = i + 1; r < n; ++r)
+                  {
+                    const double factor = work[r * n + i] / work[i * n + i];
+                    for (unsigned int k = i; k < n; ++k)
+                      work[r * n + k] -= factor * work[i * n + k];
+                    rhs[r] -= factor * rhs[i];
+                  }
+              for (unsigned int i = n - 1; i >= 1; --i)
+                {
+                  double x = rhs[i];
+                  for (unsigned int k = i + 1; k < n; ++k)
+                    x -= work[i * n + k] * potential[2 * group_nodes[k] + comp];
+                  potential[2 * group_nodes[i] + comp] = x / work[i * n + i];
+                }
+            }
         }
     }
 
@@ -445,7 +520,8 @@ namespace GrainShear
       const unsigned int  n_clusters = cluster_offsets.size() - 1;
       for (unsigned int c = 0; c < n_clusters; ++c)
         {
-          label_groups(c); // tributaries of the tied points
+          label_groups(c);
+          distribute_tie_forces(c);
           for (unsigned int j = point_offsets[c]; j < point_offsets[c + 1]; ++j)
             {
               const unsigned int  q   = cluster_points[j];
@@ -463,12 +539,12 @@ namespace GrainShear
               CohesiveExtrinsic::State start = state_old[q];
               if (start.mode == Mode::tied)
                 {
-                  // Traction on side 1 from both ends' tie forces.
-                  const Member &X = members[p.node[0]], &Y = members[p.node[1]];
-                  Tensor<1, 2>  T;
+                  // The tie traction of the point: its share of the group's
+                  // tie forces (distribute_tie_forces()).
+                  Tensor<1, 2> T;
                   for (unsigned int comp = 0; comp < 2; ++comp)
-                    T[comp] = 0.5 * (X.tie_force[comp] / tributary[p.node[0]] -
-                                     Y.tie_force[comp] / tributary[p.node[1]]);
+                    T[comp] = potential[2 * p.node[0] + comp] -
+                              potential[2 * p.node[1] + comp];
                   extrinsic_law->release(facet_law[p.facet], in, T * kin.n, T * kin.t, start);
                 }
               CohesiveTriangular::Output out;

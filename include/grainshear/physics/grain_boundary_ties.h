@@ -53,18 +53,20 @@ namespace GrainShear
      * produces: the force that holds the group together.
      *
      * <h3>Release (add_forces())</h3>
-     * The tie traction of a tied point from node X (side 0) to node Y
-     * (side 1) is the mean of the two ends' estimates,
-     *   T = ½ (F_X/W_X − F_Y/W_Y),
-     * W the tributary length of the tied points at the node (Lobatto weights
-     * l/2 of each), projected on the facet's current frame (T_n = T·n,
-     * T_t = T·t). For a node pair both terms are equal; at a triple junction
-     * it averages the node forces, an estimate (the distribution of a node's
-     * tie force among its points is statically indeterminate). The point is
-     * released when CohesiveExtrinsic::release() says so, using the tie
-     * forces of the previous step (one step of lag: the traction overshoots
-     * T_max by its rate times Δt); from then on its traction is the point
-     * law's, starting at the tie traction's direction with magnitude T_max.
+     * The tie forces of a group split among its tied points as springs of
+     * one stiffness per unit length would carry them (the minimum of
+     * Σ |force|²/w under equilibrium): with L the Laplacian of the group's
+     * graph weighted by the points' weights w (Lobatto weights l/2) and
+     * L φ = F (one node grounded; Σ F = 0), the point from node X (side 0)
+     * to node Y (side 1) carries the traction T = φ_X − φ_Y. For a node pair
+     * that is F_X/W, W the tied tributary length; at a triple junction it
+     * resolves the cycle as the intrinsic springs of a fixed initial
+     * stiffness would. Projected on the facet's current frame (T_n = T·n,
+     * T_t = T·t) it decides the release (CohesiveExtrinsic::release()), with
+     * the tie forces of the previous step (one step of lag: the traction
+     * overshoots T_max by its rate times Δt); from then on the point's
+     * traction is the point law's, starting at the tie traction's direction
+     * with magnitude T_max.
      *
      * <h3>Penalty stiffness</h3>
      * Released points resist interpenetration (and failed ones stick in
@@ -220,9 +222,22 @@ namespace GrainShear
       unsigned int n_global_clusters = 0, n_global_points = 0,
                    global_max_cluster = 0;
 
-      /// Group labels of cluster @p c from the tied points of state_old.
+      /// Group labels of cluster @p c from the tied points of state_old
+      /// (each group labelled by one of its members, whose label is itself).
       void
       label_groups(const unsigned int c);
+
+      /// The tie traction of every tied point of cluster @p c (after
+      /// label_groups()): potential[X] − potential[Y].
+      void
+      distribute_tie_forces(const unsigned int c);
+
+      /// Scratch of distribute_tie_forces(): per member (x, y) potential and
+      /// position in its group; per group (at most the largest cluster)
+      /// nodes, Laplacian, its elimination copy and right-hand side.
+      std::vector<double>       potential;
+      std::vector<unsigned int> group_position, group_nodes;
+      std::vector<double>       laplacian, work, rhs;
     };
   } // namespace Physics
 } // namespace GrainShear
