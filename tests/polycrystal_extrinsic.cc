@@ -26,7 +26,7 @@
 //     6 ns. The tolerance is the ensemble's: sigma, the standard deviation
 //     of the intrinsic failed fraction over the seeds (measured 0.009, 11 %
 //     of the mean). Checked: for each seed the extrinsic fraction lies within
-//     2 sigma of the intrinsic one (measured: within 0.4 sigma), the two
+//     2 sigma of the intrinsic one (measured: within 0.45 sigma), the two
 //     ensemble means within 2 standard errors (2 sigma/sqrt 6), and every
 //     extrinsic run balances its energy to 1.5 % of E0 = rho_c L H V0^2/2 as
 //     the intrinsic spall of polycrystal_solver does.

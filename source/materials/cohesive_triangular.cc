@@ -25,9 +25,12 @@ namespace GrainShear
         "extrinsic: coincident grain-boundary nodes are tied (rigid, "
         "momentum-exact) until the effective traction sqrt(<T_n>^2 + "
         "(delta_t/delta_n T_t/xi)^2) of a facet point reaches T_max; it then "
-        "softens from T_max to zero at lambda = 1 (Eqs. 1-2 with lambda_cr "
-        "-> 0, same G_IC), unloads rigidly, and the time step is the bulk "
-        "one. Critical lambda and Initial stiffness are then unused.");
+        "softens from T_max to zero over delta_n (Eqs. 1-2 with lambda_cr -> "
+        "0, same G_IC), unloads along the secant of Fig. 2 where the time "
+        "step resolves it and rigidly where not, and no spring limits the "
+        "time step. Critical lambda (or the per-facet lambda_cr of Initial "
+        "stiffness, whichever is smaller) then only sets a regularization "
+        "length (doc/cohesive.md).");
       prm.declare_entry("Young's modulus for toughness",
                         "473.1",
                         dealii::Patterns::Double(0.),

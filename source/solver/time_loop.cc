@@ -343,10 +343,11 @@ namespace GrainShear
           pcout << "Grain boundaries, extrinsic activation: " << stats.n_points
                 << " points tied in " << stats.n_clusters
                 << " clusters of coincident nodes (up to "
-                << stats.max_cluster_size << " nodes); dt is the bulk step "
-                << 1e9 * bulk_dt << " ns, the intrinsic springs would need "
-                << 1e9 * intrinsic_dt << " ns (" << bulk_dt / intrinsic_dt
-                << " x the steps); released points' penalty "
+                << stats.max_cluster_size << " nodes); no spring limits dt "
+                << "(bulk step " << 1e9 * bulk_dt
+                << " ns; intrinsic springs would limit it to "
+                << 1e9 * intrinsic_dt << " ns, " << bulk_dt / intrinsic_dt
+                << " x below); released points' penalty "
                 << 1e-15 * stats.min_penalty << " to "
                 << 1e-15 * stats.max_penalty << " GPa/um" << std::endl;
         }
