@@ -32,6 +32,7 @@
 //     mode I: brittle (the boundary fails within a few steps of release);
 //     the peak is T_max within 1 % and the closed-form dissipation G_IC x
 //     width once failed.
+// (4) Minimum critical opening floors delta_n (closed form, see below).
 // Same output on 1 and 2 ranks (the ties' clusters then cross ranks).
 
 #include <deal.II/distributed/tria.h>
@@ -417,5 +418,24 @@ main(int argc, char **argv)
   check_release("mode II", GrainShearTests::vec(1, 0), 1e9, 5e6, 0.7, true);
   check_release("mixed", GrainShearTests::vec(s, s), 1e9, 5e6, 0.7, true);
   check_release("defaults, mode I", GrainShearTests::vec(0, 1), 5e9, 1.7e6, 1, false);
+  {
+    // (4) Minimum critical opening: T_max = 10 GPa with K_IC = 0.2 MPa m^1/2
+    // (G_IC = 0.0818 J/m^2, delta_n = 0.0164 nm) floored at 0.2 nm: T_max
+    // kept, G_IC = 1/2 T_max delta_min = 1 J/m^2; a facet above the floor
+    // (the defaults, 2.37 nm) unchanged.
+    Materials::CohesiveTriangular::Parameters law;
+    law.minimum_critical_opening = 0.2e-9;
+    const Materials::CohesiveTriangular floored(law), plain{
+      Materials::CohesiveTriangular::Parameters()};
+    const auto weak    = floored.facet({10e9, 0.2e6});
+    const auto normal  = floored.facet({5e9, 1.7e6});
+    const auto normal0 = plain.facet({5e9, 1.7e6});
+    deallog << "floor: delta_n " << weak.critical_opening * 1e9
+            << " nm (unfloored " << plain.facet({10e9, 0.2e6}).critical_opening * 1e9
+            << "), G_IC " << 0.5 * weak.max_traction * weak.critical_opening
+            << " J/m^2, T_max kept " << (weak.max_traction == 10e9)
+            << ", defaults unchanged "
+            << (normal.critical_opening == normal0.critical_opening) << std::endl;
+  }
   deallog << "OK" << std::endl;
 }
