@@ -52,6 +52,9 @@ namespace GrainShear
       // 1. Every facet to every rank (setup only; see the class docs).
       std::vector<double> mine;
       mine.reserve(facet_size * cohesive.facet_records().size());
+      // A facet whose end is not a node of both sides cannot be tied; all
+      // ranks throw together.
+      std::uint64_t not_on_node = std::numeric_limits<std::uint64_t>::max();
       for (const auto &rec : cohesive.facet_records())
         {
           for (unsigned int e = 0; e < 2; ++e)
@@ -61,14 +64,8 @@ namespace GrainShear
                 const bool   on_node =
                   (std::abs(N0 - 1.) < 1e-12 && std::abs(N1) < 1e-12) ||
                   (std::abs(N0) < 1e-12 && std::abs(N1 - 1.) < 1e-12);
-                AssertThrow(on_node,
-                            ExcMessage(
-                              "Activation = extrinsic ties coincident grain-"
-                              "boundary nodes, but the two sides of facet " +
-                              std::to_string(rec.facet_id) +
-                              " are refined differently (its end is not a "
-                              "node of both sides). Refine the specimen "
-                              "uniformly or use Activation = intrinsic."));
+                if (!on_node)
+                  not_on_node = std::min(not_on_node, rec.facet_id);
               }
           mine.push_back(double(rec.facet_id));
           for (unsigned int s = 0; s < 2; ++s)
@@ -88,6 +85,14 @@ namespace GrainShear
                        rec.normal[1],
                        0.5 * rec.length});
         }
+      not_on_node = Utilities::MPI::min(not_on_node, comm);
+      AssertThrow(not_on_node == std::numeric_limits<std::uint64_t>::max(),
+                  ExcMessage("Activation = extrinsic ties coincident grain-"
+                             "boundary nodes, but the two sides of facet " +
+                             std::to_string(not_on_node) +
+                             " are refined differently (its end is not a "
+                             "node of both sides). Refine the specimen "
+                             "uniformly or use Activation = intrinsic."));
       const std::vector<std::vector<double>> gathered =
         Utilities::MPI::all_gather(comm, mine);
       std::vector<const double *> all;
@@ -333,7 +338,6 @@ namespace GrainShear
       state_old.assign(points.size(), CohesiveExtrinsic::State());
       state_new = state_old;
       label.assign(members.size(), 0);
-      tributary.assign(members.size(), 0.);
       unsigned int largest = 1;
       for (unsigned int c = 0; c + 1 < cluster_offsets.size(); ++c)
         largest = std::max(largest, cluster_offsets[c + 1] - cluster_offsets[c]);
@@ -353,18 +357,13 @@ namespace GrainShear
     {
       const unsigned int m0 = cluster_offsets[c], m1 = cluster_offsets[c + 1];
       for (unsigned int m = m0; m < m1; ++m)
-        {
-          label[m]     = m;
-          tributary[m] = 0;
-        }
+        label[m] = m;
       for (unsigned int j = point_offsets[c]; j < point_offsets[c + 1]; ++j)
         {
           const unsigned int q = cluster_points[j];
           if (state_old[q].mode != CohesiveExtrinsic::Mode::tied)
             continue;
-          const Point &p = points[q];
-          tributary[p.node[0]] += p.weight;
-          tributary[p.node[1]] += p.weight;
+          const Point       &p    = points[q];
           const unsigned int keep = label[p.node[0]], drop = label[p.node[1]];
           if (keep != drop)
             for (unsigned int m = m0; m < m1; ++m)

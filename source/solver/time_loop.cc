@@ -332,11 +332,11 @@ namespace GrainShear
               << ")" << std::endl;
       // What the intrinsic springs cost, in either activation.
       if (with_cohesive && !with_ties)
-        pcout << "Grain boundaries, intrinsic activation: the springs set "
-              << "dt = " << 1e9 * intrinsic_dt << " ns, "
+        pcout << "Grain boundaries, intrinsic activation: the springs limit "
+              << "dt to " << 1e9 * intrinsic_dt << " ns, "
               << bulk_dt / intrinsic_dt << " x below the bulk step "
-              << 1e9 * bulk_dt << " ns (Activation = extrinsic runs at the "
-              << "bulk step)" << std::endl;
+              << 1e9 * bulk_dt << " ns (Activation = extrinsic has no spring "
+              << "limit)" << std::endl;
       if (with_ties)
         {
           const auto stats = ties.statistics();

@@ -209,9 +209,8 @@ namespace GrainShear
       /// Owned DoFs that belong to any cluster (global until reinit()).
       std::vector<types::global_dof_index> owned_member_dofs;
       std::vector<unsigned int>            owned_member_local;
-      /// Scratch: group label and tied tributary length per member.
+      /// Scratch: group label per member.
       std::vector<unsigned int> label;
-      std::vector<double>       tributary;
       /// Clusters where a point was tied again this step (add_forces()).
       std::vector<unsigned char> retied;
       /// v_g − v_i, written by homes, added by owners.
