@@ -15,6 +15,22 @@ namespace GrainShear
     CohesiveTriangular::Parameters::declare_parameters(
       dealii::ParameterHandler &prm)
     {
+      prm.declare_entry(
+        "Activation",
+        "intrinsic",
+        dealii::Patterns::Selection("intrinsic|extrinsic"),
+        "intrinsic: every facet is an elastic spring of initial slope "
+        "T_max/(lambda_cr delta_n) from the start (Eqs. 1-2 as printed; the "
+        "springs lower the stable time step, reported at start-up). "
+        "extrinsic: coincident grain-boundary nodes are tied (rigid, "
+        "momentum-exact) until the effective traction sqrt(<T_n>^2 + "
+        "(delta_t/delta_n T_t/xi)^2) of a facet point reaches T_max; it then "
+        "softens from T_max to zero over delta_n (Eqs. 1-2 with lambda_cr -> "
+        "0, same G_IC), unloads along the secant of Fig. 2 where the time "
+        "step resolves it and rigidly where not, and no spring limits the "
+        "time step. Critical lambda (or the per-facet lambda_cr of Initial "
+        "stiffness, whichever is smaller) then only sets a regularization "
+        "length (doc/cohesive.md).");
       prm.declare_entry("Young's modulus for toughness",
                         "473.1",
                         dealii::Patterns::Double(0.),
@@ -56,12 +72,24 @@ namespace GrainShear
                         "0",
                         dealii::Patterns::Double(0.),
                         "Coulomb mu on failed facets (0: frictionless).");
+      prm.declare_entry(
+        "Minimum critical opening",
+        "0",
+        dealii::Patterns::Double(0.),
+        "delta_min (nm): floor on delta_n = 2 G_IC/T_max; a facet below it "
+        "gets delta_n = delta_min (G_IC raised, T_max kept). 0: the draws as "
+        "they come. Independent Weibull T_max and K_IC (m = 3, Sec. 4) put "
+        "2 % of the facets below 0.2 nm, an interatomic distance "
+        "(doc/cohesive.md).");
     }
 
     void
     CohesiveTriangular::Parameters::parse_parameters(
       dealii::ParameterHandler &prm)
     {
+      activation     = prm.get("Activation") == "extrinsic" ?
+                         Activation::extrinsic :
+                         Activation::intrinsic;
       youngs_modulus = prm.get_double("Young's modulus for toughness") * 1e9;
       poisson_ratio  = prm.get_double("Poisson ratio for toughness");
       xi             = prm.get_double("Mixity xi");
@@ -71,6 +99,8 @@ namespace GrainShear
       initial_stiffness    = prm.get_double("Initial stiffness") * 1e15;
       max_lambda_cr        = prm.get_double("Maximum critical lambda");
       friction_coefficient = prm.get_double("Friction coefficient");
+      minimum_critical_opening =
+        prm.get_double("Minimum critical opening") * 1e-9;
     }
 
     CohesiveTriangular::CohesiveTriangular(const Parameters &parameters)
@@ -116,7 +146,9 @@ namespace GrainShear
       f.max_traction = strength.max_traction;
       // Area of the triangle of Fig. 2, ½ T_max δ_n, equals G_IC.
       f.critical_opening =
-        2. * fracture_energy(strength.fracture_toughness) / f.max_traction;
+        std::max(2. * fracture_energy(strength.fracture_toughness) /
+                   f.max_traction,
+                 parameters.minimum_critical_opening);
       f.lambda_cr         = parameters.lambda_cr;
       f.stiffness_limited = false;
       if (parameters.initial_stiffness > 0.)
@@ -264,6 +296,11 @@ namespace GrainShear
           << " GPa/um (lambda_cr <= " << parameters.max_lambda_cr << ")";
       else
         s << "lambda_cr = " << parameters.lambda_cr;
+      if (parameters.minimum_critical_opening > 0.)
+        s << ", delta_n >= " << parameters.minimum_critical_opening * 1e9 << " nm";
+      s << ", activation "
+        << (parameters.activation == Activation::extrinsic ? "extrinsic" :
+                                                              "intrinsic");
       s << ", mu (failed facets) = " << parameters.friction_coefficient
         << ", G_IC from E = " << parameters.youngs_modulus / 1e9
         << " GPa, nu = " << parameters.poisson_ratio;

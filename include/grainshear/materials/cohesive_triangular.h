@@ -104,9 +104,22 @@ namespace GrainShear
     class CohesiveTriangular
     {
     public:
+      /// How a grain boundary starts to act (see Parameters::activation).
+      enum class Activation : unsigned char
+      {
+        /// Elastic springs of initial slope T_max/(λ_cr δ_n) from t = 0
+        /// (Eqs. 1-2 as printed; their stiffness enters the time step).
+        intrinsic,
+        /// Tied (rigid) until the traction reaches T_max, then Eqs. 1-2 with
+        /// λ_cr → 0 (CohesiveExtrinsic): the bulk time step.
+        extrinsic
+      };
+
       /// Facet-independent constants; per-facet T_max, K_IC come separately.
       struct Parameters
       {
+        /// Intrinsic (default, the paper's law) or extrinsic activation.
+        Activation activation = Activation::intrinsic;
         /**
          * Young's modulus E (Pa) in G_IC = K_IC²(1 − ν²)/E. Default: the
          * Voigt-Reuss-Hill average of the alumina crystal of Table 1
@@ -127,6 +140,10 @@ namespace GrainShear
         double max_lambda_cr = 0.5;
         /// Coulomb coefficient μ ≥ 0 on failed facets (0: frictionless).
         double friction_coefficient = 0.;
+        /// Floor δ_min (m) on δ_n = 2 G_IC/T_max: a facet below it gets
+        /// δ_n = δ_min (G_IC raised to ½ T_max δ_min, T_max kept). 0: the
+        /// draws as they come (the paper's independent Weibull T_max, K_IC).
+        double minimum_critical_opening = 0.;
 
         /**
          * Declare the entries in the current subsection of @p prm (paper
