@@ -262,11 +262,12 @@ main(int argc, char **argv)
           << std::endl;
   deallog << "inactive interface '" << contact.interfaces()[1].name
           << "' reports zeros: " << flyer_zero << std::endl;
+  const double loss = contact.loss(comm); // collective
   if (Utilities::MPI::this_mpi_process(comm) == 0)
     std::cout << "worst momentum " << worst_momentum << " penetration "
               << worst_penetration << " sigma ratio " << sigma << " v_lower "
               << v_lower << " v_upper " << v_upper << " (Ek+Es)/E0 "
               << (Ek + stored) / E0 << " contact work / E0 "
               << contact.work() / E0 << " loss / E0 "
-              << contact.loss(comm) / E0 << std::endl;
+              << loss / E0 << std::endl;
 }
