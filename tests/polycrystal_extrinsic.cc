@@ -45,19 +45,7 @@ namespace
 {
   using Row = GrainShear::Output::HistoryRow;
 
-  /// Time (s) at which the rear velocity falls back through half its plateau.
-  double
-  release_arrival(const std::vector<Row> &rows, double &plateau)
-  {
-    plateau = GrainShearTests::window_mean(
-      rows, [](const Row &r) { return r.normal_velocity_rear; }, 2e-9, 4e-9);
-    return GrainShearTests::crossing_time(
-      rows,
-      [](const Row &r) { return -r.normal_velocity_rear; },
-      -0.5 * plateau);
-  }
-
-  /// v(t) of a history, linearly interpolated (0 outside).
+  /// v(t) of a history, linearly interpolated (the last value beyond it).
   double
   velocity_at(const std::vector<Row> &rows, const double t)
   {
@@ -104,9 +92,9 @@ main(int argc, char **argv)
     polycrystal_run("polycrystal", 20, 5, 2e4, "absorbing", 0.006, "out_e", extrinsic),
     &dt_e);
   double       p_s, p_i, p_e;
-  const double t_s = release_arrival(rows_s, p_s);
-  const double t_i = release_arrival(rows_i, p_i);
-  const double t_e = release_arrival(rows_e, p_e);
+  const double t_s = GrainShearTests::release_arrival(rows_s, p_s);
+  const double t_i = GrainShearTests::release_arrival(rows_i, p_i);
+  const double t_e = GrainShearTests::release_arrival(rows_e, p_e);
   // The compliance delays by at most E/(k0 d) of the travel time and
   // changes amplitudes by at most E/(k0 d): for every t, v_int somewhere in
   // [t, t (1 + E/(k0 d))] must be within E/(k0 d) of the plateau of v_ext(t).

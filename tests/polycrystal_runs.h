@@ -8,6 +8,7 @@
 
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "simulation.h"
 
@@ -50,6 +51,18 @@ namespace GrainShearTests
          "  set End time = "
       << end_time_us << "\n end\nend\n";
     return elastic_steel() + s.str() + quiet_output(directory, 1e-5);
+  }
+  /// Time (s) at which the rear velocity falls back through half its
+  /// plateau (mean over 2-4 ns, returned in @p plateau).
+  inline double
+  release_arrival(const std::vector<GrainShear::Output::HistoryRow> &rows,
+                  double                                            &plateau)
+  {
+    using Row = GrainShear::Output::HistoryRow;
+    plateau   = window_mean(
+      rows, [](const Row &r) { return r.normal_velocity_rear; }, 2e-9, 4e-9);
+    return crossing_time(
+      rows, [](const Row &r) { return -r.normal_velocity_rear; }, -0.5 * plateau);
   }
 } // namespace GrainShearTests
 

@@ -51,18 +51,6 @@ namespace
 {
   using Row = GrainShear::Output::HistoryRow;
 
-  /// Time (s) at which the rear velocity falls back through half its plateau.
-  double
-  release_arrival(const std::vector<Row> &rows, double &plateau)
-  {
-    plateau = GrainShearTests::window_mean(
-      rows, [](const Row &r) { return r.normal_velocity_rear; }, 2e-9, 4e-9);
-    return GrainShearTests::crossing_time(
-      rows,
-      [](const Row &r) { return -r.normal_velocity_rear; },
-      -0.5 * plateau);
-  }
-
   std::string
   rounded(const double x, const int digits = 3)
   {
@@ -90,7 +78,7 @@ main(int argc, char **argv)
   double     plateau_s, plateau_stiff, plateau_soft;
   const auto rows_s = GrainShearTests::run_simulation(
     GrainShearTests::polycrystal_run("structured", 20, 5, 2e4, "absorbing", 0.006, "output_wave_s"));
-  const double t_s = release_arrival(rows_s, plateau_s);
+  const double t_s = GrainShearTests::release_arrival(rows_s, plateau_s);
   double       total_length = 0;
   bool         intact       = true;
   auto         inspect      = [&](const GrainShear::Solver::TimeLoop &loop) {
@@ -107,8 +95,8 @@ main(int argc, char **argv)
   for (const auto *rows : {&rows_stiff, &rows_soft})
     intact = intact && rows->back().n_failed_facets == 0 &&
              rows->back().cracked_fraction_softening == 0;
-  const double t_stiff = release_arrival(rows_stiff, plateau_stiff);
-  const double t_soft  = release_arrival(rows_soft, plateau_soft);
+  const double t_stiff = GrainShearTests::release_arrival(rows_stiff, plateau_stiff);
+  const double t_soft  = GrainShearTests::release_arrival(rows_soft, plateau_soft);
   const double t_ref   = H1 / c_steel + transit;
   const double L_A     = total_length / (L * H);
   const double delay_stiff = (t_stiff - t_s) / transit;

@@ -160,16 +160,8 @@ namespace GrainShear
           const double k_t   = penalty_stiffness;
           const double s_old =
             old.mode == Mode::failed ? old.friction_slip : in.slip;
-          const double trial = k_t * (in.slip - s_old);
-          const double limit =
-            law.parameters.friction_coefficient * (0. - T_contact);
-          double T_t = trial;
-          double s   = s_old;
-          if (std::abs(trial) > limit)
-            {
-              T_t = limit > 0. ? std::copysign(limit, trial) : 0.;
-              s   = in.slip - T_t / k_t;
-            }
+          const auto   fr  = law.friction_return(k_t, in.slip, s_old, T_contact);
+          const double T_t = fr.traction, s = fr.slip;
           out.normal_traction     = T_contact;
           out.tangential_traction = T_t;
           out.stored_energy       = psi_contact + 0.5 * T_t * T_t / k_t;

@@ -258,17 +258,8 @@ namespace GrainShear
           // Friction starts at failure with unstretched sticking faces.
           const double k_t   = initial_stiffness(facet).tangential;
           const double s_old = failed_old ? old.friction_slip : in.slip;
-          const double trial = k_t * (in.slip - s_old);
-          const double limit =
-            parameters.friction_coefficient * (0. - T_n_contact);
-          double T_t = trial;
-          double s   = s_old;
-          if (std::abs(trial) > limit)
-            {
-              // Return to the Coulomb cone |T_t| = μ ⟨−T_n⟩.
-              T_t = limit > 0. ? std::copysign(limit, trial) : 0.;
-              s   = in.slip - T_t / k_t;
-            }
+          const Friction fr  = friction_return(k_t, in.slip, s_old, T_n_contact);
+          const double   T_t = fr.traction, s = fr.slip;
           out.normal_traction     = T_n_contact;
           out.tangential_traction = T_t;
           out.stored_energy       = psi_contact + 0.5 * T_t * T_t / k_t;
@@ -282,6 +273,22 @@ namespace GrainShear
       out.damage            = now.dissipated_energy / G_IC;
       out.dissipated_energy = now.dissipated_energy;
       out.friction_work     = now.friction_work;
+    }
+
+    CohesiveTriangular::Friction
+    CohesiveTriangular::friction_return(const double sticking_stiffness,
+                                        const double slip,
+                                        const double friction_slip,
+                                        const double normal_traction) const
+    {
+      const double trial = sticking_stiffness * (slip - friction_slip);
+      const double limit =
+        parameters.friction_coefficient * std::max(-normal_traction, 0.);
+      if (std::abs(trial) <= limit)
+        return {trial, friction_slip};
+      // Return to the Coulomb cone |T_t| = μ ⟨−T_n⟩.
+      const double T_t = limit > 0. ? std::copysign(limit, trial) : 0.;
+      return {T_t, slip - T_t / sticking_stiffness};
     }
 
     std::string

@@ -278,6 +278,26 @@ namespace GrainShear
              State       &now,
              Output      &out) const;
 
+      /// Traction and friction slip after friction_return().
+      struct Friction
+      {
+        double traction; ///< T_t (Pa)
+        double slip;     ///< new friction slip s (m)
+      };
+
+      /**
+       * Coulomb friction on failed faces by return mapping (class
+       * documentation): the sticking spring @p sticking_stiffness k_t about
+       * the friction slip @p friction_slip s_old gives the trial
+       * k_t (@p slip − s_old); beyond μ ⟨−@p normal_traction⟩ it returns to
+       * the cone. Closed form.
+       */
+      Friction
+      friction_return(const double sticking_stiffness,
+                      const double slip,
+                      const double friction_slip,
+                      const double normal_traction) const;
+
       /// One line for the log: ξ, δ_t/δ_n, λ_cr or k0, μ, E, ν.
       std::string
       description() const;
