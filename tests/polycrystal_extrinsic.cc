@@ -43,6 +43,7 @@
 
 namespace
 {
+  using GrainShearTests::rounded;
   using Row = GrainShear::Output::HistoryRow;
 
   /// v(t) of a history, linearly interpolated (the last value beyond it).
@@ -57,14 +58,6 @@ namespace
                  s * rows[i].normal_velocity_rear;
         }
     return rows.empty() ? 0. : rows.back().normal_velocity_rear;
-  }
-
-  std::string
-  rounded(const double x, const int digits = 2)
-  {
-    std::ostringstream s;
-    s << std::setprecision(digits) << x;
-    return s.str();
   }
 } // namespace
 
@@ -108,7 +101,7 @@ main(int argc, char **argv)
                                  velocity_at(rows_i, r.time * (1 + bound * k / 20.))));
       worst_v = std::max(worst_v, best);
     }
-  dealii::deallog << "wave: E/(k0 d) = " << rounded(bound) << std::endl;
+  dealii::deallog << "wave: E/(k0 d) = " << rounded(bound, 2) << std::endl;
   dealii::deallog << "wave: extrinsic arrival within E/(k0 d) 2H/c1 of the "
                      "intrinsic: "
                   << (std::abs(t_e - t_i) < bound * transit)
@@ -124,7 +117,7 @@ main(int argc, char **argv)
                   << (std::abs(dt_e.dt / cap - 1) < 1e-12 && !dt_e.cohesive_limited)
                   << ", intrinsic lowered by the springs: "
                   << (dt_i.cohesive_limited && dt_i.dt < dt_e.dt)
-                  << ", ratio " << rounded(dt_e.dt / dt_i.dt) << std::endl;
+                  << ", ratio " << rounded(dt_e.dt / dt_i.dt, 2) << std::endl;
   std::cout << "wave: t_s " << t_s << " t_i " << t_i << " t_e " << t_e
             << " (t_i - t_e)/(2H/c1) " << (t_i - t_e) / transit << " plateaus "
             << p_s << " " << p_i << " " << p_e << " worst history difference "
@@ -165,7 +158,7 @@ main(int argc, char **argv)
   for (unsigned int s = 0; s < n_seeds; ++s)
     worst = std::max(worst, std::abs(failed[1][s] - failed[0][s]));
   dealii::deallog << "spall: intrinsic failed fraction over " << n_seeds
-                  << " seeds: mean " << rounded(mean[0]) << ", sigma "
+                  << " seeds: mean " << rounded(mean[0], 2) << ", sigma "
                   << rounded(sigma, 1) << std::endl;
   dealii::deallog << "spall: extrinsic within 2 sigma of the intrinsic, seed "
                      "by seed: "

@@ -6,6 +6,8 @@
 #ifndef grainshear_tests_polycrystal_runs_h
 #define grainshear_tests_polycrystal_runs_h
 
+#include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -52,6 +54,16 @@ namespace GrainShearTests
       << end_time_us << "\n end\nend\n";
     return elastic_steel() + s.str() + quiet_output(directory, 1e-5);
   }
+  /// @p x to @p digits significant digits (tiny values as 0), for outputs
+  /// that must not see round-off.
+  inline std::string
+  rounded(const double x, const int digits = 3)
+  {
+    std::ostringstream s;
+    s << std::setprecision(digits) << (std::abs(x) < 1e-30 ? 0. : x);
+    return s.str();
+  }
+
   /// Time (s) at which the rear velocity falls back through half its
   /// plateau (mean over 2-4 ns, returned in @p plateau).
   inline double

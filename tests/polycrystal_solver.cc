@@ -49,15 +49,8 @@
 
 namespace
 {
+  using GrainShearTests::rounded;
   using Row = GrainShear::Output::HistoryRow;
-
-  std::string
-  rounded(const double x, const int digits = 3)
-  {
-    std::ostringstream s;
-    s << std::setprecision(digits) << (std::abs(x) < 1e-30 ? 0. : x);
-    return s.str();
-  }
 } // namespace
 
 int
