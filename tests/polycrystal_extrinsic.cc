@@ -43,21 +43,10 @@
 
 namespace
 {
+  using GrainShearTests::rounded;
   using Row = GrainShear::Output::HistoryRow;
 
-  /// Time (s) at which the rear velocity falls back through half its plateau.
-  double
-  release_arrival(const std::vector<Row> &rows, double &plateau)
-  {
-    plateau = GrainShearTests::window_mean(
-      rows, [](const Row &r) { return r.normal_velocity_rear; }, 2e-9, 4e-9);
-    return GrainShearTests::crossing_time(
-      rows,
-      [](const Row &r) { return -r.normal_velocity_rear; },
-      -0.5 * plateau);
-  }
-
-  /// v(t) of a history, linearly interpolated (0 outside).
+  /// v(t) of a history, linearly interpolated (the last value beyond it).
   double
   velocity_at(const std::vector<Row> &rows, const double t)
   {
@@ -69,14 +58,6 @@ namespace
                  s * rows[i].normal_velocity_rear;
         }
     return rows.empty() ? 0. : rows.back().normal_velocity_rear;
-  }
-
-  std::string
-  rounded(const double x, const int digits = 2)
-  {
-    std::ostringstream s;
-    s << std::setprecision(digits) << x;
-    return s.str();
   }
 } // namespace
 
@@ -104,9 +85,9 @@ main(int argc, char **argv)
     polycrystal_run("polycrystal", 20, 5, 2e4, "absorbing", 0.006, "out_e", extrinsic),
     &dt_e);
   double       p_s, p_i, p_e;
-  const double t_s = release_arrival(rows_s, p_s);
-  const double t_i = release_arrival(rows_i, p_i);
-  const double t_e = release_arrival(rows_e, p_e);
+  const double t_s = GrainShearTests::release_arrival(rows_s, p_s);
+  const double t_i = GrainShearTests::release_arrival(rows_i, p_i);
+  const double t_e = GrainShearTests::release_arrival(rows_e, p_e);
   // The compliance delays by at most E/(k0 d) of the travel time and
   // changes amplitudes by at most E/(k0 d): for every t, v_int somewhere in
   // [t, t (1 + E/(k0 d))] must be within E/(k0 d) of the plateau of v_ext(t).
@@ -120,7 +101,7 @@ main(int argc, char **argv)
                                  velocity_at(rows_i, r.time * (1 + bound * k / 20.))));
       worst_v = std::max(worst_v, best);
     }
-  dealii::deallog << "wave: E/(k0 d) = " << rounded(bound) << std::endl;
+  dealii::deallog << "wave: E/(k0 d) = " << rounded(bound, 2) << std::endl;
   dealii::deallog << "wave: extrinsic arrival within E/(k0 d) 2H/c1 of the "
                      "intrinsic: "
                   << (std::abs(t_e - t_i) < bound * transit)
@@ -136,7 +117,7 @@ main(int argc, char **argv)
                   << (std::abs(dt_e.dt / bulk - 1) < 1e-12 && !dt_e.cohesive_limited)
                   << ", intrinsic lowered by the springs: "
                   << (dt_i.cohesive_limited && dt_i.dt < dt_e.dt)
-                  << ", ratio " << rounded(dt_e.dt / dt_i.dt) << std::endl;
+                  << ", ratio " << rounded(dt_e.dt / dt_i.dt, 2) << std::endl;
   std::cout << "wave: t_s " << t_s << " t_i " << t_i << " t_e " << t_e
             << " (t_i - t_e)/(2H/c1) " << (t_i - t_e) / transit << " plateaus "
             << p_s << " " << p_i << " " << p_e << " worst history difference "
@@ -177,7 +158,7 @@ main(int argc, char **argv)
   for (unsigned int s = 0; s < n_seeds; ++s)
     worst = std::max(worst, std::abs(failed[1][s] - failed[0][s]));
   dealii::deallog << "spall: intrinsic failed fraction over " << n_seeds
-                  << " seeds: mean " << rounded(mean[0]) << ", sigma "
+                  << " seeds: mean " << rounded(mean[0], 2) << ", sigma "
                   << rounded(sigma, 1) << std::endl;
   dealii::deallog << "spall: extrinsic within 2 sigma of the intrinsic, seed "
                      "by seed: "

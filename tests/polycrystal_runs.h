@@ -6,8 +6,11 @@
 #ifndef grainshear_tests_polycrystal_runs_h
 #define grainshear_tests_polycrystal_runs_h
 
+#include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "simulation.h"
 
@@ -50,6 +53,28 @@ namespace GrainShearTests
          "  set End time = "
       << end_time_us << "\n end\nend\n";
     return elastic_steel() + s.str() + quiet_output(directory, 1e-5);
+  }
+  /// @p x to @p digits significant digits (tiny values as 0), for outputs
+  /// that must not see round-off.
+  inline std::string
+  rounded(const double x, const int digits = 3)
+  {
+    std::ostringstream s;
+    s << std::setprecision(digits) << (std::abs(x) < 1e-30 ? 0. : x);
+    return s.str();
+  }
+
+  /// Time (s) at which the rear velocity falls back through half its
+  /// plateau (mean over 2-4 ns, returned in @p plateau).
+  inline double
+  release_arrival(const std::vector<GrainShear::Output::HistoryRow> &rows,
+                  double                                            &plateau)
+  {
+    using Row = GrainShear::Output::HistoryRow;
+    plateau   = window_mean(
+      rows, [](const Row &r) { return r.normal_velocity_rear; }, 2e-9, 4e-9);
+    return crossing_time(
+      rows, [](const Row &r) { return -r.normal_velocity_rear; }, -0.5 * plateau);
   }
 } // namespace GrainShearTests
 
