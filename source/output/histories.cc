@@ -49,7 +49,8 @@ namespace GrainShear
               "contact_normal_traction_GPa_flyer",
               "contact_shear_traction_GPa_flyer",
               "effective_friction_flyer",
-              "sliding_um_flyer"};
+              "sliding_um_flyer",
+              "half_kick_energy_J_per_m"};
     }
 
     std::vector<double>
@@ -94,7 +95,8 @@ namespace GrainShear
               1e-9 * r.contact[1].normal_traction,
               1e-9 * r.contact[1].shear_traction,
               r.contact[1].friction_coefficient,
-              1e6 * r.contact[1].sliding};
+              1e6 * r.contact[1].sliding,
+              r.half_kick_energy};
     }
 
     HistoryWriter::HistoryWriter(const std::string &filename,

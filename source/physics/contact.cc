@@ -83,6 +83,16 @@ namespace GrainShear
                         "impulses (J/m). For diagnosing a contact; large "
                         "files, slow.",
                         Patterns::Bool());
+      prm.add_parameter("Velocity projection",
+                        velocity_projection,
+                        "At the end of each step, remove the approaching "
+                        "normal velocity that the second half kick of the "
+                        "bulk forces gives the nodes pressed together "
+                        "(RATTLE; doc/contact_kernel.md). Without it the "
+                        "full-step kinetic energy of pressed nodes exceeds "
+                        "the true one by dt^2 f^2/(8 m). A switch for "
+                        "comparisons; keep it on.",
+                        Patterns::Bool());
       prm.leave_subsection();
       prm.leave_subsection();
     }
@@ -771,8 +781,7 @@ namespace GrainShear
             }
         }
 
-      // Velocity increments, forces and their components on the nodes'
-      // outward normals (predicted configuration).
+      // Velocity increments and the forces they make on the nodes.
       result.momentum_change = Tensor<1, 2>();
       for (unsigned int l = 0; l < n_local; ++l)
         {
@@ -781,6 +790,15 @@ namespace GrainShear
           result.position_increment[l] = shift[l];
           result.momentum_change += m[l] * result.velocity_increment[l];
         }
+      add_node_forces(input.positions, dt, result);
+    }
+
+    void
+    ContactKernel::add_node_forces(const ArrayView<const Tensor<1, 2>> &positions,
+                                   const double   dt,
+                                   ContactResult &result) const
+    {
+      // Components on the nodes' outward normals (mean of their segments').
       for (unsigned int i = 0; i < surfaces.size(); ++i)
         {
           const auto        &nodes = surfaces[i].nodes;
@@ -794,14 +812,13 @@ namespace GrainShear
                   if (!inside && !surfaces[i].periodic)
                     continue;
                   const unsigned int ka = (e + N) % N, kb = (e + 1 + N) % N;
-                  n +=
-                    outward_normal(i,
-                                   minimum_image(input.positions[nodes[kb]] -
-                                                 input.positions[nodes[ka]]));
+                  n += outward_normal(i,
+                                      minimum_image(positions[nodes[kb]] -
+                                                    positions[nodes[ka]]));
                 }
               const unsigned int l    = local[i][k];
               auto              &node = result.surfaces[i][k];
-              node.force = m[l] * result.velocity_increment[l] / dt;
+              node.force += m[l] * result.velocity_increment[l] / dt;
               if (n.norm() > 0.) // a surface of one node has no normal
                 {
                   n /= n.norm();
@@ -811,6 +828,88 @@ namespace GrainShear
                 }
             }
         }
+    }
+
+    void
+    ContactKernel::project_velocities(const ContactInput &input,
+                                      ContactResult      &result)
+    {
+      const double       dt      = input.time_step;
+      const unsigned int n_local = result.node_ids.size();
+      for (unsigned int l = 0; l < n_local; ++l)
+        {
+          x[l] = input.positions[result.node_ids[l]];
+          v[l] = input.velocities[result.node_ids[l]];
+        }
+      // The constraints: contacts that pushed, on the end-of-step geometry.
+      projections.clear();
+      for (const Contact &c : contacts)
+        {
+          if (!(c.lambda_n > 0.))
+            continue;
+          Projection p{c.slave, c.a, c.b, 1., 0., 0., 0., Tensor<1, 2>()};
+          if (c.a == c.b)
+            {
+              p.normal =
+                outward_normal(c.master_surface,
+                               minimum_image(x[c.a] - x[c.before])) +
+                outward_normal(c.master_surface,
+                               minimum_image(x[c.after] - x[c.a]));
+              if (!(p.normal.norm() > 0.))
+                continue;
+              p.normal /= p.normal.norm();
+            }
+          else
+            {
+              const Tensor<1, 2> d = minimum_image(x[c.b] - x[c.a]);
+              p.w_b = std::clamp((minimum_image(x[c.slave] - x[c.a]) * d) /
+                                   d.norm_square(),
+                                 0.,
+                                 1.);
+              p.w_a    = 1. - p.w_b;
+              p.normal = outward_normal(c.master_surface, d);
+            }
+          p.K = 1. / m[p.slave] + p.w_a * p.w_a / m[p.a] +
+                (p.a == p.b ? 0. : p.w_b * p.w_b / m[p.b]);
+          projections.push_back(p);
+        }
+      // Projected Gauss-Seidel on the relative normal velocities ġ ≥ 0
+      // (each update is the mass-metric projection onto one half-space, so
+      // the kinetic energy never rises), to a tolerance relative to the
+      // largest approach speed at entry.
+      double speed = 0.;
+      for (const Projection &p : projections)
+        speed = std::max(speed,
+                         -((v[p.slave] - p.w_a * v[p.a] - p.w_b * v[p.b]) *
+                           p.normal));
+      for (unsigned int iteration = 0; iteration < max_iterations && speed > 0.;
+           ++iteration)
+        {
+          double residual = 0.;
+          for (Projection &p : projections)
+            {
+              const double g_dot =
+                (v[p.slave] - p.w_a * v[p.a] - p.w_b * v[p.b]) * p.normal;
+              const double lambda = std::max(0., p.lambda - g_dot / p.K);
+              const Tensor<1, 2> P = (lambda - p.lambda) * p.normal;
+              p.lambda             = lambda;
+              v[p.slave] += P / m[p.slave];
+              v[p.a] -= p.w_a * P / m[p.a];
+              if (p.a != p.b)
+                v[p.b] -= p.w_b * P / m[p.b];
+              residual = std::max(residual, P.norm() * p.K);
+            }
+          if (residual <= 1e-10 * speed)
+            break;
+        }
+      result.momentum_change = Tensor<1, 2>();
+      for (unsigned int l = 0; l < n_local; ++l)
+        {
+          result.velocity_increment[l] = v[l] - input.velocities[result.node_ids[l]];
+          result.position_increment[l] = Tensor<1, 2>();
+          result.momentum_change += m[l] * result.velocity_increment[l];
+        }
+      add_node_forces(input.positions, dt, result);
     }
   } // namespace Physics
 } // namespace GrainShear

@@ -456,8 +456,9 @@ namespace GrainShear
               }
             pairs.push_back({k[0], k[1]});
           }
-      kernel_active = !pairs.empty();
-      kernel_result = ContactResult();
+      kernel_active       = !pairs.empty();
+      velocity_projection = parameters.velocity_projection;
+      kernel_result       = ContactResult();
       if (kernel_active)
         kernel.reinit(parameters, kernel_surfaces, pairs, period, kernel_result);
       accumulated_work       = 0.;
@@ -478,21 +479,7 @@ namespace GrainShear
       v.update_ghost_values();
       if (!kernel_active)
         return 0.;
-      const unsigned int n = node_reference.size();
-      for (unsigned int k = 0; k < n; ++k)
-        {
-          Tensor<1, 2> mu, mv;
-          for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
-            {
-              const double m = member_mass[j];
-              mu[0] += m * u.local_element(member_local_x[j]);
-              mu[1] += m * u.local_element(member_local_y[j]);
-              mv[0] += m * v.local_element(member_local_x[j]);
-              mv[1] += m * v.local_element(member_local_y[j]);
-            }
-          node_position[k] = node_reference[k] + mu / node_mass[k];
-          node_velocity[k] = mv / node_mass[k];
-        }
+      gather_nodes(u, v);
       kernel.correct({make_array_view(node_position),
                       make_array_view(node_velocity),
                       make_array_view(node_mass),
@@ -536,6 +523,62 @@ namespace GrainShear
         }
       accumulated_work += step_work;
       return kernel_result.max_penetration;
+    }
+
+    void
+    ContactInterfaces::gather_nodes(const VectorType &u, const VectorType &v)
+    {
+      const unsigned int n = node_reference.size();
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          Tensor<1, 2> mu, mv;
+          for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+            {
+              const double m = member_mass[j];
+              mu[0] += m * u.local_element(member_local_x[j]);
+              mu[1] += m * u.local_element(member_local_y[j]);
+              mv[0] += m * v.local_element(member_local_x[j]);
+              mv[1] += m * v.local_element(member_local_y[j]);
+            }
+          node_position[k] = node_reference[k] + mu / node_mass[k];
+          node_velocity[k] = mv / node_mass[k];
+        }
+    }
+
+    void
+    ContactInterfaces::project_velocities(const VectorType &u,
+                                          VectorType       &v,
+                                          const double      dt)
+    {
+      if (!kernel_active || !velocity_projection)
+        return;
+      v.update_ghost_values();
+      gather_nodes(u, v);
+      kernel.project_velocities({make_array_view(node_position),
+                                 make_array_view(node_velocity),
+                                 make_array_view(node_mass),
+                                 dt},
+                                kernel_result);
+      // The same Δv on every member: the kinetic energy removed is
+      // −Σ m (v · Δv + ½ |Δv|²), the same sum on every rank; no
+      // displacement goes with it, so no work.
+      const auto &ids = kernel_result.node_ids;
+      for (unsigned int l = 0; l < ids.size(); ++l)
+        {
+          const Tensor<1, 2> &dv = kernel_result.velocity_increment[l];
+          if (dv.norm_square() == 0.)
+            continue;
+          const unsigned int k = ids[l];
+          for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+            {
+              double &vx = v.local_element(member_local_x[j]);
+              double &vy = v.local_element(member_local_y[j]);
+              accumulated_loss -=
+                member_mass[j] * (vx * dv[0] + vy * dv[1] + 0.5 * dv.norm_square());
+              vx += dv[0];
+              vy += dv[1];
+            }
+        }
     }
 
     double

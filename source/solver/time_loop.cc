@@ -107,6 +107,7 @@ namespace GrainShear
       if (with_contact)
         contact.reinit(dofs, run_parameters.contact, mass);
       dofs.initialize_vector(inverse_mass);
+      velocity_before_kick.assign(inverse_mass.locally_owned_size(), 0.);
       for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
         inverse_mass.local_element(i) =
           mass.local_element(i) > 0 ? 1. / mass.local_element(i) : 0.;
@@ -258,11 +259,16 @@ namespace GrainShear
       plastic_work  = 0;
       compute_internal_forces(0.);
       boundary_power = 0;
+      half_kick_energy = 0.;
+      for (unsigned int i = 0; i < f.locally_owned_size(); ++i)
+        half_kick_energy += 0.125 * stable_step.dt * stable_step.dt *
+                            f.local_element(i) * f.local_element(i) *
+                            inverse_mass.local_element(i);
       history_rows.clear();
       initial_energy                 = 0;
       const Output::HistoryRow first = measure();
-      initial_energy = first.kinetic_energy + first.stored_energy +
-                       first.cohesive_stored_energy;
+      initial_energy = first.kinetic_energy - first.half_kick_energy +
+                       first.stored_energy + first.cohesive_stored_energy;
 
       for (const auto &line : mesh_report)
         pcout << line << "\n";
@@ -570,14 +576,31 @@ namespace GrainShear
         }
       {
         TimerOutput::Scope scope(timer, "Solver - update");
+        double *const v0 = velocity_before_kick.data();
         for (unsigned int i = 0; i < n; ++i)
-          vv[i] = (vv[i] + half * mi[i] * (ff[i] + cv[i])) /
-                  (1. + half * mi[i] * c[i]);
+          {
+            v0[i] = vv[i];
+            vv[i] = (vv[i] + half * mi[i] * (ff[i] + cv[i])) /
+                    (1. + half * mi[i] * c[i]);
+          }
         if (with_ties)
           ties.tie_velocities(v,
                               nullptr,
                               dt,
                               Physics::GrainBoundaryTies::Stage::after_correction);
+        // The kick as the tied groups get it (their internal forces cancel).
+        half_kick_energy = 0.;
+        for (unsigned int i = 0; i < n; ++i)
+          if (mi[i] > 0.)
+            half_kick_energy += 0.5 * (vv[i] - v0[i]) * (vv[i] - v0[i]) / mi[i];
+      }
+      if (with_contact)
+        {
+          TimerOutput::Scope scope(timer, "Contact - search and correction");
+          contact.project_velocities(u, v, dt);
+        }
+      {
+        TimerOutput::Scope scope(timer, "Solver - update");
         // Power of the boundary tractions t = −C (v − v∞), trapezoidal in time.
         double power = 0;
         for (const unsigned int i : damped_dofs)
@@ -615,6 +638,7 @@ namespace GrainShear
         coh_softening,
         coh_failed,
         coh_n_failed,
+        half_kick,
         n_sums
       };
       double local[n_sums] = {};
@@ -628,7 +652,8 @@ namespace GrainShear
           local[kinetic] +=
             0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
         }
-      local[stored]   = stored_energy;
+      local[stored]    = stored_energy;
+      local[half_kick] = half_kick_energy;
       local[boundary] = boundary_work;
       local[plastic]  = plastic_work;
       local[heat_content] =
@@ -712,8 +737,10 @@ namespace GrainShear
               row.interface_shear_traction  = -row.contact[0].shear_traction;
             }
         }
+      row.half_kick_energy = global[half_kick];
       row.energy_balance_error =
-        row.kinetic_energy + row.stored_energy + row.cohesive_stored_energy +
+        row.kinetic_energy - row.half_kick_energy + row.stored_energy +
+        row.cohesive_stored_energy +
         row.plastic_work + row.cohesive_dissipated_energy +
         row.grain_boundary_friction_work + row.contact_loss - initial_energy -
         row.boundary_work - row.contact_work;

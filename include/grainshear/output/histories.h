@@ -62,8 +62,15 @@ namespace GrainShear
         double sliding              = 0; ///< relative x displacement (m)
       };
       ContactMeasures contact[2];
-      /// E_kin + E_stored + ψ_coh + W_plastic + D_coh + W_friction +
-      /// L_contact − E_0 − W_boundary − W_contact (J/m)
+      /// ½ Σ m |½Δt f/m|², the kinetic energy of the last half kick of
+      /// velocity Verlet (J/m). The full-step E_kin exceeds the energy the
+      /// scheme conserves, ½ v^(n−½)·M v^(n+½) (exactly, for a linear
+      /// system), by this: it is reversible, and large on nodes a contact
+      /// holds against their force (doc/contact_kernel.md, "Energy").
+      double half_kick_energy = 0;
+      /// E_kin − E_half-kick + E_stored + ψ_coh + W_plastic + D_coh +
+      /// W_friction + L_contact − E_0 − W_boundary − W_contact (J/m), E_0
+      /// with its own half-kick term.
       double energy_balance_error = 0;
       /// Per body (target, specimen, flyer): largest nodal temperature (K)
       /// and largest equivalent plastic strain rate at a point (1/s).

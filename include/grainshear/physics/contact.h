@@ -41,6 +41,10 @@ namespace GrainShear
       /// impulses, their work) in ContactResult::log; a debugging aid, off
       /// by default (it allocates while the run goes).
       bool debug_log = false;
+      /// After the second half kick, remove the approaching normal velocity
+      /// of the contacts that pushed in the step (RATTLE); false: the
+      /// pressed nodes keep the normal velocity ½Δt f/m of the half kick.
+      bool velocity_projection = true;
 
       /// Declare the entries in "Physics/Contact", bound to the members.
       void
@@ -226,6 +230,24 @@ namespace GrainShear
       void
       correct(const ContactInput &input, ContactResult &result);
 
+      /**
+       * End-of-step velocity projection (RATTLE, Andersen 1983), after
+       * correct() and the second half kick: @p input holds x^(n+1) (the
+       * corrected positions) and v^(n+1). Every contact that pushed in this
+       * step's correct() loses the approaching part of its relative normal
+       * velocity, by impulses along the gap's gradient at x^(n+1), never
+       * tensile, accumulated over projected Gauss-Seidel rounds: without
+       * it the half kick of the bulk forces gives a pressed node the normal
+       * velocity ½Δt f/m it does not have, and the full-step kinetic energy
+       * exceeds the true one by ⅛Δt² f²/m per node (doc/contact_kernel.md,
+       * "Energy"). Frictionless, so it only ever lowers the kinetic energy.
+       * Sets velocity_increment (position_increment to 0) and
+       * momentum_change of @p result to this projection's, and adds its
+       * impulses / Δt to the node forces of the step.
+       */
+      void
+      project_velocities(const ContactInput &input, ContactResult &result);
+
     private:
       /// One contact of a slave node with a master segment or vertex,
       /// kept for the whole step once found.
@@ -284,6 +306,14 @@ namespace GrainShear
                    Contact           &contact,
                    double            *gap) const;
 
+      /// Add m Δv / Δt of result.velocity_increment to the node forces and
+      /// recompute their normal and tangential parts (normals of the
+      /// surfaces at @p positions).
+      void
+      add_node_forces(const dealii::ArrayView<const dealii::Tensor<1, 2>> &positions,
+                      const double                                         dt,
+                      ContactResult &result) const;
+
       /// Largest penetration of the enforced slave sides; fills the gaps.
       double
       measure(ContactResult &result);
@@ -315,6 +345,15 @@ namespace GrainShear
       /// Position-only shifts of this step per local node.
       std::vector<dealii::Tensor<1, 2>> shift;
       std::vector<Contact>              contacts;
+      /// One velocity constraint of project_velocities(): gradient weights
+      /// and normal at x^(n+1), effective inverse mass, accumulated impulse.
+      struct Projection
+      {
+        unsigned int         slave, a, b;
+        double               w_a, w_b, K, lambda = 0.;
+        dealii::Tensor<1, 2> normal;
+      };
+      std::vector<Projection> projections;
 
       // Spatial hash of one master surface's segments.
       unsigned int              hashed_surface = 0;

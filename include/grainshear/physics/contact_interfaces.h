@@ -124,6 +124,19 @@ namespace GrainShear
       correct(VectorType &u, VectorType &v, const VectorType &f, const double dt);
 
       /**
+       * End-of-step velocity projection (ContactKernel::project_velocities;
+       * collective: updates the ghosts of @p v), after the second half kick:
+       * on entry @p u is u^(n+1) with current ghosts (as correct() left it)
+       * and the owned entries of @p v are v^(n+1); on return the
+       * approaching normal velocity of the contacts of the step is gone
+       * from all local entries of @p v. The kinetic energy it removes is
+       * counted in loss(), its impulses in the node forces of result().
+       * Nothing is done with Physics/Contact/Velocity projection = false.
+       */
+      void
+      project_velocities(const VectorType &u, VectorType &v, const double dt);
+
+      /**
        * Energy the corrections removed beyond the work of their forces,
        * accumulated since reinit() (J/m; collective): Σ ½ m |Δv|² +
        * ½ Δt f^n · Δv + f^n · Δs. With work() it is the whole change of the
@@ -232,6 +245,11 @@ namespace GrainShear
       }
 
     private:
+      /// The kernel nodes' positions and velocities (mass-weighted means of
+      /// their members) from the local entries of @p u and @p v.
+      void
+      gather_nodes(const VectorType &u, const VectorType &v);
+
       /// A surface of the kernel: one boundary id.
       struct Surface
       {
@@ -268,6 +286,7 @@ namespace GrainShear
       ContactKernel              kernel;
       ContactResult              kernel_result;
       bool                       kernel_active = false;
+      bool                       velocity_projection = true;
       double                     accumulated_work = 0., step_work = 0.;
       /// loss(): the part every rank sums alike, and its owned-DoF part.
       double                     accumulated_loss = 0., accumulated_owned_loss = 0.;

@@ -257,6 +257,10 @@ namespace GrainShear
       double         plastic_work  = 0; ///< local, accumulated ∫ Ẇ^p dV dt
       double         boundary_work = 0; ///< local, accumulated
       double         boundary_power = 0; ///< local, at the current step
+      /// Local ½ Σ m |½Δt f/m|² of the step's second half kick: what the
+      /// full-step kinetic energy holds beyond the leapfrog's conserved one.
+      double         half_kick_energy = 0;
+      std::vector<double> velocity_before_kick; ///< owned v before that kick
       double         initial_energy = 0; ///< global
       std::vector<Output::HistoryRow>      history_rows;
       std::unique_ptr<Output::FieldWriter> field_writer;
