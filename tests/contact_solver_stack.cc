@@ -29,8 +29,8 @@
 //    the initial kinetic energy of specimen and flyer; the later separation
 //    is lossless). Checked: the contact_loss column within 3 % of that
 //    prediction at both h (measured: equal to 6 digits), the balance error
-//    (which now counts it) after the separation below 15 % of it (measured
-//    9.6 % at both h: it scales like the loss), and |contact_work| / E0 <
+//    (which counts it) after the separation below 2 % of it (measured 0.73 %
+//    at h = 1 and 1.1 % at h = 0.5 um), and |contact_work| / E0 <
 //    1e-6 (frictionless: the impulses are normal and do no work on the
 //    sliding).
 // d. Rough target top (generated: lambda = 4 um on L = 8 um, R_t = 0.4, R_a =
@@ -42,10 +42,12 @@
 // e. Rough frictionless sliding (d's cell, 0.2 us, 9 um of sliding across
 //    x = 0/L) at the bulk time step (safety factor 0.5): frictionless
 //    impulses cannot create energy: the contact work is never positive at
-//    any row, the energy E_kin + E_stored - E0 - W_b stays below 1 % of E0
-//    and ends below its maximum (measured: at most +0.35 %, from the
-//    first contacts, +0.18 % at 0.2 us), the balance error below 1.5 % of
-//    E0 (measured 0.54 %), no unconverged contact step. With the kernel
+//    any row, the energy E_kin + E_stored - E0 - W_b is never above 0 (to
+//    1e-9 E0: round-off), the balance error (with the half-kick term) below
+//    0.2 % of E0 (measured 0.05 %), no unconverged contact step. Without
+//    the end-of-step velocity projection E - E0 - W_b rose to +0.35 % of
+//    E0 at the first contacts, without the half-kick term the balance
+//    error was 0.54 % (doc/contact_kernel.md, "Energy"). With the kernel
 //    of before (impulse from the whole predicted depth along the
 //    predicted segment) the contact work was +2.9 % of E0 at 0.2 us and
 //    +117 % by 0.5 us (doc/contact_kernel.md).
@@ -251,8 +253,8 @@ main(int argc, char **argv)
       dealii::deallog << "c: h = " << h
                       << " um: contact loss column within 3 % of it: "
                       << (std::abs(loss / E0 / predicted - 1) < 0.03)
-                      << ", balance error after separation < 15 % of it: "
-                      << (std::abs(final_error / E0) < 0.15 * predicted)
+                      << ", balance error after separation < 2 % of it: "
+                      << (std::abs(final_error / E0) < 0.02 * predicted)
                       << ", |contact work| / E0 < 1e-6: "
                       << (std::abs(work) / E0 < 1e-6)
                       << ", separated at the end: " << separated << std::endl;
@@ -327,11 +329,11 @@ main(int argc, char **argv)
                            last.boundary_work) /
                           E0;
     dealii::deallog << "e: no penetration stop: " << done
-                    << ", max |balance error| / E0 < 1.5 %: " << (worst < 0.015)
+                    << ", max |balance error| / E0 < 0.2 %: " << (worst < 0.002)
                     << ", contact work never positive: "
                     << (most_work <= 1e-12)
-                    << ", E - E0 - W_b below 1 % of E0 and falling: "
-                    << (most_excess < 0.01 && excess < most_excess)
+                    << ", E - E0 - W_b never above 0: "
+                    << (most_excess <= 1e-9)
                     << ", unconverged contact steps: "
                     << last.contact_unconverged_steps << std::endl;
     if (root)

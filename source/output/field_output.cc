@@ -46,6 +46,15 @@ namespace GrainShear
                         print_timings,
                         "Print the table of wall times per stage at the end.",
                         Patterns::Bool());
+      prm.add_parameter("Summary file",
+                        summary_file,
+                        "Name, inside the output directory, of the run summary "
+                        "written at the end: the figures of merit of the run "
+                        "(final rear velocities, energy balance, contact work "
+                        "and losses, damage), one 'name = value' per line, "
+                        "four significant digits (for parameter sweeps and "
+                        "the test suite); empty: none.",
+                        Patterns::Anything());
       prm.leave_subsection();
     }
 

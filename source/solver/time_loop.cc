@@ -4,6 +4,7 @@
 #include <grainshear/geometry/grain_boundaries.h>
 #include <grainshear/geometry/stack.h>
 #include <grainshear/output/progress.h>
+#include <grainshear/output/run_summary.h>
 #include <grainshear/physics/lumped_mass.h>
 #include <grainshear/solver/time_loop.h>
 
@@ -950,6 +951,19 @@ namespace GrainShear
         {
           history_rows.push_back(measure());
           history.write(history_rows.back());
+        }
+      if (!run_parameters.output.summary_file.empty() &&
+          Utilities::MPI::this_mpi_process(comm) == 0)
+        {
+          const std::string name = run_parameters.output.directory + "/" +
+                                   run_parameters.output.summary_file;
+          std::ofstream summary(name);
+          Output::write_run_summary(summary,
+                                    history_rows,
+                                    {initial_time_step, stable_step.dt});
+          AssertThrow(summary.good(),
+                      ExcMessage("Could not write the run summary " + name +
+                                 " (Output/Summary file)."));
         }
       pcout << "Done: t = " << 1e6 * current_time << " us after " << step
             << " steps in " << std::setprecision(3) << progress.elapsed()

@@ -25,6 +25,7 @@ namespace GrainShear
       std::string field_format        = "vtu";
       double      progress_interval_s = 10.;
       bool        print_timings       = true;
+      std::string summary_file        = "summary.txt";
 
       void
       declare(dealii::ParameterHandler &prm);
