@@ -9,17 +9,20 @@
 //   unchanged (relative 1e-6), the sliding measure is V T, the interface
 //   stays closed (contact area 1 every step), the mean normal traction is p
 //   and no spurious impulse appears at the seam: |sigma_n - p| <= 1 % of p
-//   every step from the second (measured 0.8 %; in step 1 the start of
+//   every step from the second (measured 0.03 %; in step 1 the start of
 //   velocity Verlet, a half kick, loads the contact with p / 2 only);
 // - mu = 0.1, T = 0.3 us (1.3 widths): deceleration mu sigma_n / (rho H)
 //   with sigma_n = p (to 1 %), mu_eff = |tau| / sigma_n = 0.1 every step
 //   (every node slips; to 1e-5), tau on the specimen < 0 (it moves towards
 //   +x), the contact work equals minus the friction dissipation
-//   int |tau| L (v_upper - v_lower) dt (printed, 3 digits), contact area 1.
-//   The step-to-step scatter of sigma_n grows with time under friction
-//   (measured max |sigma_n - p| / p: 0.068 by 0.3 us, 0.094 by 0.33 us,
-//   0.68 with partial opening by 0.6 us), not analysed: hence the bound of
-//   10 % and the shorter run.
+//   int |tau| L (v_upper - v_lower) dt (printed, 3 digits) and the analytic
+//   mu p L times the sliding distance (printed, 3 digits), contact area 1.
+// Both at the bulk time step (safety factor 0.5 of h / c1), with the
+// solver's end-of-step velocity projection.
+//   The step-to-step scatter of sigma_n is larger under friction
+//   (measured max |sigma_n - p| / p: 3.3 % by 0.3 us; it grew to 68 % with
+//   partial opening by 0.6 us before the end-of-step projection, not
+//   analysed): hence the bound of 5 % and the shorter run.
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/grid_tools.h>
 
@@ -142,7 +145,9 @@ run(const double mu, const double T)
     return Utilities::MPI::sum(P, comm) / Utilities::MPI::sum(M, comm);
   };
 
-  const double       dt = 3e-11;
+  // The bulk time step: safety factor 0.5 of the transit time h / c1 of the
+  // smallest cell dimension (h = 1 um), as the solver takes it.
+  const double       dt = 0.5 * h / std::sqrt(M1 / rho);
   const unsigned int n_steps = std::round(T / dt);
   const double       v_start = mean_vx(1);
   double min_area = 1, sum_sigma = 0, worst_sigma = 0, worst_pen = 0;
@@ -161,13 +166,16 @@ run(const double mu, const double T)
       contact.correct(u, v, f, dt);
       exceeded = exceeded || contact.penetration_exceeded(1e-6 * h);
       worst_pen = std::max(worst_pen, contact.result().max_penetration);
-      m         = contact.measure(u)[0];
       // Slip velocity of the step: the corrected half-step velocities.
-      dissipation += std::abs(m.shear_traction) * L *
-                     (mean_vx(1) - mean_vx(0)) * dt;
+      const double slip = mean_vx(1) - mean_vx(0);
       accelerations(dt);
       for (unsigned int i = 0; i < n_owned; ++i)
         v.local_element(i) += 0.5 * dt * a.local_element(i);
+      // As the solver does: the end-of-step velocity projection, then the
+      // measures (its normal impulses are part of the step's traction).
+      contact.project_velocities(u, v, dt);
+      m = contact.measure(u)[0];
+      dissipation += std::abs(m.shear_traction) * L * slip * dt;
       min_area = std::min(min_area, m.contact_area_fraction);
 
       sum_sigma += m.normal_traction;
@@ -191,7 +199,7 @@ run(const double mu, const double T)
           << std::endl;
   deallog << "penetration <= 1e-6 h every step: "
           << (worst_pen <= 1e-6 * h && !exceeded) << std::endl;
-  const double bound = mu == 0 ? 0.01 : 0.1;
+  const double bound = mu == 0 ? 0.01 : 0.05;
   deallog << "mean sigma_n / p = " << sum_sigma / n_steps / p
           << ", |sigma_n - p| <= " << bound << " p from step 2: "
           << (worst_sigma <= bound) << std::endl;
@@ -213,7 +221,8 @@ run(const double mu, const double T)
               << (std::abs(min_mu - mu) < 1e-5 && std::abs(max_mu - mu) < 1e-5)
               << ", tau on the specimen < 0: " << tau_negative << std::endl;
       deallog << "contact work / -dissipation = " << -contact.work() / dissipation
-              << std::endl;
+              << ", / -(mu p L sliding) = "
+              << -contact.work() / (mu * p * L * m.sliding) << std::endl;
     }
   deallog << "diagnostic names the interface: "
           << (contact.penetration_diagnostic().find("'target'") != std::string::npos)

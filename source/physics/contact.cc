@@ -847,7 +847,7 @@ namespace GrainShear
         {
           if (!(c.lambda_n > 0.))
             continue;
-          Projection p{c.slave, c.a, c.b, 1., 0., 0., 0., Tensor<1, 2>()};
+          Projection p{c.slave, c.a, c.b, 1., 0., 0., 0., 0., Tensor<1, 2>()};
           if (c.a == c.b)
             {
               p.normal =
@@ -882,17 +882,35 @@ namespace GrainShear
         speed = std::max(speed,
                          -((v[p.slave] - p.w_a * v[p.a] - p.w_b * v[p.b]) *
                            p.normal));
+      // With Coulomb friction, the tangential impulse of the projection is
+      // limited by μ times its normal one: the step's normal impulse is the
+      // correction's plus the projection's, and so is its friction bound.
+      const double mu = prm.friction_coefficient;
       for (unsigned int iteration = 0; iteration < max_iterations && speed > 0.;
            ++iteration)
         {
           double residual = 0.;
           for (Projection &p : projections)
             {
-              const double g_dot =
-                (v[p.slave] - p.w_a * v[p.a] - p.w_b * v[p.b]) * p.normal;
-              const double lambda = std::max(0., p.lambda - g_dot / p.K);
-              const Tensor<1, 2> P = (lambda - p.lambda) * p.normal;
-              p.lambda             = lambda;
+              const auto relative_velocity = [&]() {
+                return v[p.slave] - p.w_a * v[p.a] - p.w_b * v[p.b];
+              };
+              const double lambda =
+                std::max(0., p.lambda - relative_velocity() * p.normal / p.K);
+              Tensor<1, 2> P = (lambda - p.lambda) * p.normal;
+              p.lambda       = lambda;
+              if (mu > 0.)
+                {
+                  Tensor<1, 2> t;
+                  t[0]                  = p.normal[1];
+                  t[1]                  = -p.normal[0];
+                  const double lambda_t = std::clamp(
+                    p.lambda_t - relative_velocity() * t / p.K,
+                    -mu * lambda,
+                    mu * lambda);
+                  P += (lambda_t - p.lambda_t) * t;
+                  p.lambda_t = lambda_t;
+                }
               v[p.slave] += P / m[p.slave];
               v[p.a] -= p.w_a * P / m[p.a];
               if (p.a != p.b)

@@ -559,10 +559,13 @@ namespace GrainShear
                                  make_array_view(node_mass),
                                  dt},
                                 kernel_result);
-      // The same Δv on every member: the kinetic energy removed is
-      // −Σ m (v · Δv + ½ |Δv|²), the same sum on every rank; no
-      // displacement goes with it, so no work.
-      const auto &ids = kernel_result.node_ids;
+      // The same Δv on every member, the same sums on every rank. Energy as
+      // for correct() (no displacement, no force terms): work m Δv · v', the
+      // impulse times the velocity after (the friction dissipation of the
+      // projection; ~0 for its normal part, which stops the approach), and
+      // loss ½ m |Δv|²; work − loss is the change of kinetic energy.
+      double      work = 0.;
+      const auto &ids  = kernel_result.node_ids;
       for (unsigned int l = 0; l < ids.size(); ++l)
         {
           const Tensor<1, 2> &dv = kernel_result.velocity_increment[l];
@@ -573,12 +576,14 @@ namespace GrainShear
             {
               double &vx = v.local_element(member_local_x[j]);
               double &vy = v.local_element(member_local_y[j]);
-              accumulated_loss -=
-                member_mass[j] * (vx * dv[0] + vy * dv[1] + 0.5 * dv.norm_square());
               vx += dv[0];
               vy += dv[1];
+              work += member_mass[j] * (vx * dv[0] + vy * dv[1]);
+              accumulated_loss += 0.5 * member_mass[j] * dv.norm_square();
             }
         }
+      step_work += work;
+      accumulated_work += work;
     }
 
     double

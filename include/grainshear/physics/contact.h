@@ -240,7 +240,10 @@ namespace GrainShear
        * it the half kick of the bulk forces gives a pressed node the normal
        * velocity ½Δt f/m it does not have, and the full-step kinetic energy
        * exceeds the true one by ⅛Δt² f²/m per node (doc/contact_kernel.md,
-       * "Energy"). Frictionless, so it only ever lowers the kinetic energy.
+       * "Energy"). With Coulomb friction the projection's tangential
+       * impulse is bounded by μ times its normal one, so that the step's
+       * friction bound is μ times the step's whole normal impulse. It only
+       * ever lowers the kinetic energy.
        * Sets velocity_increment (position_increment to 0) and
        * momentum_change of @p result to this projection's, and adds its
        * impulses / Δt to the node forces of the step.
@@ -350,7 +353,7 @@ namespace GrainShear
       struct Projection
       {
         unsigned int         slave, a, b;
-        double               w_a, w_b, K, lambda = 0.;
+        double               w_a, w_b, K, lambda = 0., lambda_t = 0.;
         dealii::Tensor<1, 2> normal;
       };
       std::vector<Projection> projections;

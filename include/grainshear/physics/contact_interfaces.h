@@ -212,10 +212,11 @@ namespace GrainShear
        * thickness): Σ over the corrections and the surface DoFs of
        * m Δv · (v + Δv), the impulse m Δv times the corrected velocity,
        * i.e. the force m Δv / Δt times the displacement increment
-       * Δt (v + Δv) it acts along in the step. Zero where the two sides
-       * move together (frictionless matching contact, persistent or at
-       * impact); −(friction dissipation) when sliding with μ > 0. This is
-       * the term for the solver's energy balance.
+       * Δt (v + Δv) it acts along in the step; the same product for the
+       * end-of-step projections. Zero where the two sides move together
+       * (frictionless matching contact, persistent or at impact);
+       * −(friction dissipation) when sliding with μ > 0. This is the term
+       * for the solver's energy balance.
        */
       double
       work() const
@@ -223,7 +224,8 @@ namespace GrainShear
         return accumulated_work;
       }
 
-      /// The work of the last correct() alone (J/m).
+      /// The work of the last step alone: its correct() and its
+      /// project_velocities() (J/m).
       double
       last_work() const
       {
