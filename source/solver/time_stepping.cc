@@ -37,7 +37,10 @@ namespace GrainShear
         "cohesive springs as at the start), never above the first step, "
         "and the run stops if an element has inverted (det F <= 0). A "
         "change of more than 10 % is printed. 0: the reference mesh's step "
-        "throughout.",
+        "throughout. A strong shock can compress cells by more than the "
+        "safety factor's margin within fewer steps than the default "
+        "(tests/stable_step_deforming_mesh.cc: 1300 m/s on a 2.6 km/s "
+        "material at safety 0.9 needs 1).",
         Patterns::Integer(0));
       prm.leave_subsection();
       prm.leave_subsection();
