@@ -37,7 +37,11 @@ namespace GrainShear
         return std::abs(x * to_percent) < 1e-9 ? 0. : x * to_percent;
       };
       out << std::setprecision(4);
-      out << "steps = " << last.step << '\n'
+      out << "status = "
+          << (facts.stop_reason.empty() ? std::string("completed") :
+                                          "stopped: " + facts.stop_reason)
+          << '\n'
+          << "steps = " << last.step << '\n'
           << "end time (us) = " << 1e6 * last.time << '\n'
           << "time step, reference mesh (ns) = " << 1e9 * facts.initial_time_step
           << '\n'

@@ -917,33 +917,42 @@ namespace GrainShear
       pcout << "Running to t = " << 1e6 * end_time << " us (about "
             << static_cast<unsigned long>(std::ceil(end_time / stable_step.dt))
             << " steps)" << std::endl;
-      while (true)
+      // A run that stops unstable leaves its summary too, saying why.
+      try
         {
-          if (current_time >= next_history - eps)
+          while (true)
             {
-              TimerOutput::Scope scope(timer, "Output - histories");
-              history_rows.push_back(measure());
-              history.write(history_rows.back());
-              next_history += history_dt;
-              check_stability(true);
+              if (current_time >= next_history - eps)
+                {
+                  TimerOutput::Scope scope(timer, "Output - histories");
+                  history_rows.push_back(measure());
+                  history.write(history_rows.back());
+                  next_history += history_dt;
+                  check_stability(true);
+                }
+              if (current_time >= next_field - eps)
+                {
+                  write_fields();
+                  last_field = current_time;
+                  // Field interval 0: the initial and the final state only.
+                  next_field = field_dt > 0 ? next_field + field_dt :
+                                              std::numeric_limits<double>::max();
+                }
+              if (current_time >= end_time - eps || step >= max_steps)
+                break;
+              advance();
+              progress.update(current_time, step);
+              if (step_interval > 0 && step % step_interval == 0)
+                {
+                  check_stability(false);
+                  update_time_step();
+                }
             }
-          if (current_time >= next_field - eps)
-            {
-              write_fields();
-              last_field = current_time;
-              // Field interval 0: the initial and the final state only.
-              next_field = field_dt > 0 ? next_field + field_dt :
-                                          std::numeric_limits<double>::max();
-            }
-          if (current_time >= end_time - eps || step >= max_steps)
-            break;
-          advance();
-          progress.update(current_time, step);
-          if (step_interval > 0 && step % step_interval == 0)
-            {
-              check_stability(false);
-              update_time_step();
-            }
+        }
+      catch (const SimulationUnstable &stop)
+        {
+          write_summary(stop.what());
+          throw;
         }
       if (last_field != current_time)
         write_fields();
@@ -952,22 +961,27 @@ namespace GrainShear
           history_rows.push_back(measure());
           history.write(history_rows.back());
         }
-      if (!run_parameters.output.summary_file.empty() &&
-          Utilities::MPI::this_mpi_process(comm) == 0)
-        {
-          const std::string name = run_parameters.output.directory + "/" +
-                                   run_parameters.output.summary_file;
-          std::ofstream summary(name);
-          Output::write_run_summary(summary,
-                                    history_rows,
-                                    {initial_time_step, stable_step.dt});
-          AssertThrow(summary.good(),
-                      ExcMessage("Could not write the run summary " + name +
-                                 " (Output/Summary file)."));
-        }
+      write_summary("");
       pcout << "Done: t = " << 1e6 * current_time << " us after " << step
             << " steps in " << std::setprecision(3) << progress.elapsed()
             << " s wall" << std::endl;
+    }
+
+    void
+    TimeLoop::write_summary(const std::string &stop_reason) const
+    {
+      if (run_parameters.output.summary_file.empty() || history_rows.empty() ||
+          Utilities::MPI::this_mpi_process(comm) != 0)
+        return;
+      const std::string name = run_parameters.output.directory + "/" +
+                               run_parameters.output.summary_file;
+      std::ofstream     summary(name);
+      Output::write_run_summary(summary,
+                                history_rows,
+                                {initial_time_step, stable_step.dt, stop_reason});
+      AssertThrow(summary.good(),
+                  ExcMessage("Could not write the run summary " + name +
+                             " (Output/Summary file)."));
     }
   } // namespace Solver
 } // namespace GrainShear

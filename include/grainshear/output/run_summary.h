@@ -4,6 +4,7 @@
 #include <grainshear/output/histories.h>
 
 #include <ostream>
+#include <string>
 #include <vector>
 
 namespace GrainShear
@@ -15,6 +16,9 @@ namespace GrainShear
     {
       double initial_time_step = 0; ///< Δt of the reference mesh (s)
       double final_time_step   = 0; ///< Δt at the end (s)
+      /// Why the run stopped early (the stop's diagnostic), empty if it
+      /// reached its end time or step limit.
+      std::string stop_reason;
     };
 
     /**

@@ -197,6 +197,10 @@ namespace GrainShear
       update_time_step();
       void
       write_fields();
+      /// The run summary (Output/Summary file) from the history rows, on
+      /// rank 0; @p stop_reason empty for a run that reached its end.
+      void
+      write_summary(const std::string &stop_reason) const;
       std::vector<Output::CellField>
       cell_fields() const;
 
