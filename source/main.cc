@@ -104,13 +104,20 @@ main(int argc, char **argv)
                       << GrainShear::Parameters::user_message(e) << std::endl;
           return 2;
         }
-      simulation.run();
-    }
-  catch (const GrainShear::Solver::SimulationUnstable &e)
-    {
-      if (root)
-        std::cerr << "grainshear: " << e.what() << std::endl;
-      return 3;
+      // Caught here, with the simulation still alive: its timer must not be
+      // destroyed while an exception is in flight (deal.II then prints an
+      // MPI warning banner instead of the diagnostic).
+      try
+        {
+          simulation.run();
+        }
+      catch (const GrainShear::Solver::SimulationUnstable &e)
+        {
+          simulation.disable_timing_output();
+          if (root)
+            std::cerr << "grainshear: " << e.what() << std::endl;
+          return 3;
+        }
     }
   catch (const std::exception &e)
     {
