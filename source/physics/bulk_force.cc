@@ -281,13 +281,16 @@ namespace GrainShear
                 ArrayView<double>(plastic_strain.data() + p0, n_p);
               out.plastic_strain_rate =
                 ArrayView<double>(plastic_strain_rate.data() + p0, n_p);
-              sums.n_failed +=
+              const unsigned int n_failed =
                 law.update(in,
                            ArrayView<const double>(state_old.data() + s0,
                                                    n_p * block.n_state),
                            ArrayView<double>(state_new.data() + s0,
                                              n_p * block.n_state),
                            out);
+              if (n_failed > 0 && sums.n_failed == 0)
+                sums.failed_cell = cell_of_kernel[first];
+              sums.n_failed += n_failed;
 
               // F-bar: the law's P̄_q become the effective P_q, plus the
               // centre stress T_0 of each cell.

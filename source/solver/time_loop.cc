@@ -489,10 +489,28 @@ namespace GrainShear
       plastic_power = sums.plastic_power;
       const unsigned int n_failed = Utilities::MPI::sum(sums.n_failed, comm);
       if (n_failed > 0)
-        throw SimulationUnstable(
-          "A material law failed to converge at " + std::to_string(n_failed) +
-          " points at t = " + std::to_string(1e6 * (current_time + dt)) +
-          " us (step " + std::to_string(step + 1) + ").");
+        {
+          // Say where (the first rank with a failed point), keep what there
+          // is: the fields of the state the law could not advance.
+          const auto reports = Utilities::MPI::all_gather(
+            comm,
+            sums.n_failed > 0 ? cell_description(sums.failed_cell) :
+                                std::string());
+          std::string where;
+          for (const auto &r : reports)
+            if (!r.empty())
+              {
+                where = ", one in the " + r;
+                break;
+              }
+          write_fields();
+          throw SimulationUnstable(
+            "A material law failed to converge at " + std::to_string(n_failed) +
+            " points at t = " + std::to_string(1e6 * (current_time + dt)) +
+            " us (step " + std::to_string(step + 1) + ")" + where +
+            ". Fields and histories up to the step before are in " +
+            run_parameters.output.directory + "/.");
+        }
       f.compress(VectorOperation::add);
       heat_power.compress(VectorOperation::add);
       bulk.commit_state();
@@ -802,6 +820,8 @@ namespace GrainShear
     void
     TimeLoop::write_fields()
     {
+      if (!field_writer) // a stop during setup(): nothing to write yet
+        return;
       TimerOutput::Scope scope(timer, "Output - fields");
       VectorType         u_out(u), v_out(v), T_out(temperature);
       dofs.distribute_slaves(u_out);
@@ -838,6 +858,15 @@ namespace GrainShear
       ++field_outputs;
     }
 
+    std::string
+    TimeLoop::cell_description(const unsigned int cell) const
+    {
+      const auto &c = dofs.active_cells[cell];
+      return std::string(Geometry::body_name(c->material_id())) +
+             " cell at (" + std::to_string(1e6 * c->center()[0]) + ", " +
+             std::to_string(1e6 * c->center()[1]) + ") um (reference)";
+    }
+
     void
     TimeLoop::check_stability(const bool with_history_row)
     {
@@ -857,17 +886,9 @@ namespace GrainShear
       std::string where   = "in a non-finite state";
       const auto  reports = Utilities::MPI::all_gather(
         comm,
-        bad_local ?
-           std::string(std::string(Geometry::body_name(
-                        dofs.active_cells[local_J.second]->material_id())) +
-                      " cell at (" +
-                      std::to_string(
-                        1e6 * dofs.active_cells[local_J.second]->center()[0]) +
-                      ", " +
-                      std::to_string(
-                        1e6 * dofs.active_cells[local_J.second]->center()[1]) +
-                      ") um, det F = " + std::to_string(local_J.first)) :
-           std::string());
+        bad_local ? cell_description(local_J.second) + ", det F = " +
+                      std::to_string(local_J.first) :
+                    std::string());
       for (const auto &r : reports)
         if (!r.empty())
           {

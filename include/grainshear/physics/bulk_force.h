@@ -57,6 +57,9 @@ namespace GrainShear
         double       stored_energy = 0; ///< Σ W JxW (J/m)
         double       plastic_power = 0; ///< Σ Ẇ^p JxW (W/m)
         unsigned int n_failed      = 0; ///< points whose law update failed
+        /// A cell (index into DofTables::active_cells) of the first batch
+        /// with a failed point, if n_failed > 0.
+        unsigned int failed_cell = 0;
       };
 
       /**

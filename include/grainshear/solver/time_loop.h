@@ -187,6 +187,10 @@ namespace GrainShear
       /// non-finite energy in the last history row.
       void
       check_stability(const bool with_history_row);
+      /// "specimen cell at (x, y) um (reference)" for a locally owned cell
+      /// (index into dofs.active_cells), for the stop diagnostics.
+      std::string
+      cell_description(const unsigned int cell) const;
       /// The smallest element transit time h / c_max over all ranks, with
       /// its cell; in the current configuration X + u if @p displacement.
       StableTimeStep
