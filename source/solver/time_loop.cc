@@ -873,17 +873,29 @@ namespace GrainShear
       u.update_ghost_values();
       const auto local_J   = bulk.min_jacobian(u);
       const bool bad_local = !(local_J.first > 0);
-      const bool finite =
-        !with_history_row ||
-        (std::isfinite(history_rows.back().kinetic_energy) &&
-         std::isfinite(history_rows.back().stored_energy));
+      // Every column of the last history row (the sums of the whole state:
+      // a NaN anywhere reaches one of them).
+      std::string non_finite_column;
+      if (with_history_row)
+        {
+          const auto values  = Output::history_values(history_rows.back());
+          const auto columns = Output::history_columns();
+          for (unsigned int i = 0; i < values.size(); ++i)
+            if (!std::isfinite(values[i]))
+              {
+                non_finite_column = columns[i];
+                break;
+              }
+        }
+      const bool finite = non_finite_column.empty();
       const double worst_J =
         Utilities::MPI::min(bad_local ? -1. : local_J.first, comm);
       if (finite && worst_J > 0)
         return;
 
       // Say where: the first rank with a bad cell reports it.
-      std::string where   = "in a non-finite state";
+      std::string where =
+        "in a non-finite state (history column " + non_finite_column + ")";
       const auto  reports = Utilities::MPI::all_gather(
         comm,
         bad_local ? cell_description(local_J.second) + ", det F = " +
