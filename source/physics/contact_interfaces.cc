@@ -465,6 +465,7 @@ namespace GrainShear
       step_work              = 0.;
       accumulated_loss       = 0.;
       accumulated_owned_loss = 0.;
+      last_projection_loss   = 0.;
       unconverged_steps      = 0;
     }
 
@@ -565,6 +566,7 @@ namespace GrainShear
       // projection; ~0 for its normal part, which stops the approach), and
       // loss ½ m |Δv|²; work − loss is the change of kinetic energy.
       double      work = 0.;
+      last_projection_loss = 0.;
       const auto &ids  = kernel_result.node_ids;
       for (unsigned int l = 0; l < ids.size(); ++l)
         {
@@ -580,6 +582,7 @@ namespace GrainShear
               vy += dv[1];
               work += member_mass[j] * (vx * dv[0] + vy * dv[1]);
               accumulated_loss += 0.5 * member_mass[j] * dv.norm_square();
+              last_projection_loss += 0.5 * member_mass[j] * dv.norm_square();
             }
         }
       step_work += work;
@@ -589,7 +592,12 @@ namespace GrainShear
     double
     ContactInterfaces::loss(const MPI_Comm comm) const
     {
-      return accumulated_loss + Utilities::MPI::sum(accumulated_owned_loss, comm);
+      // The last projection's ½ m |Δv|² is the reversible ⅛ Δt² f²/m of the
+      // nodes pressed now (doc/contact_kernel.md, "Energy"): the next step's
+      // correction gives it back; what is left is lost.
+      return accumulated_loss - last_projection_loss +
+             Utilities::MPI::sum(accumulated_owned_loss, comm) -
+             accumulated_work;
     }
 
     void

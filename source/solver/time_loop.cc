@@ -607,11 +607,6 @@ namespace GrainShear
                               nullptr,
                               dt,
                               Physics::GrainBoundaryTies::Stage::after_correction);
-        // The kick as the tied groups get it (their internal forces cancel).
-        half_kick_energy = 0.;
-        for (unsigned int i = 0; i < n; ++i)
-          if (mi[i] > 0.)
-            half_kick_energy += 0.5 * (vv[i] - v0[i]) * (vv[i] - v0[i]) / mi[i];
       }
       if (with_contact)
         {
@@ -620,6 +615,14 @@ namespace GrainShear
         }
       {
         TimerOutput::Scope scope(timer, "Solver - update");
+        // The kick as the nodes keep it: averaged over tied groups (their
+        // internal forces cancel), without the normal part a contact
+        // projection took back (that part is in the contact's reversible
+        // term, which its loss() leaves out).
+        half_kick_energy = 0.;
+        for (unsigned int i = 0; i < n; ++i)
+          if (mi[i] > 0.)
+            half_kick_energy += 0.5 * (vv[i] - velocity_before_kick[i]) * (vv[i] - velocity_before_kick[i]) / mi[i];
         // Power of the boundary tractions t = −C (v − v∞), trapezoidal in time.
         double power = 0;
         for (const unsigned int i : damped_dofs)
@@ -762,7 +765,7 @@ namespace GrainShear
         row.cohesive_stored_energy +
         row.plastic_work + row.cohesive_dissipated_energy +
         row.grain_boundary_friction_work + row.contact_loss - initial_energy -
-        row.boundary_work - row.contact_work;
+        row.boundary_work;
       for (unsigned int b = 0; b < 3; ++b)
         {
           row.max_temperature[b]         = maxima[b];

@@ -45,9 +45,9 @@ namespace GrainShear
       /// Work of the contact impulses, accumulated (J/m): ≈ 0 for
       /// frictionless contact, −(friction dissipation) with Coulomb μ.
       double contact_work = 0;
-      /// Energy lost in the contact corrections beyond their work (J/m):
-      /// the perfectly plastic impact of node pairs meeting, ≥ 0
-      /// (doc/contact_kernel.md, "Energy").
+      /// Energy the contact removed from the bodies (J/m): the perfectly
+      /// plastic first contact of node pairs, friction (−contact_work) and
+      /// what rough sliding loses; ≥ 0 (doc/contact_kernel.md, "Energy").
       double contact_loss = 0;
       /// Steps whose contact sweeps left a penetration above the tolerance.
       unsigned int contact_unconverged_steps = 0;
@@ -69,8 +69,8 @@ namespace GrainShear
       /// holds against their force (doc/contact_kernel.md, "Energy").
       double half_kick_energy = 0;
       /// E_kin − E_half-kick + E_stored + ψ_coh + W_plastic + D_coh +
-      /// W_friction + L_contact − E_0 − W_boundary − W_contact (J/m), E_0
-      /// with its own half-kick term.
+      /// W_friction + L_contact − E_0 − W_boundary (J/m), E_0 with its own
+      /// half-kick term.
       double energy_balance_error = 0;
       /// Per body (target, specimen, flyer): largest nodal temperature (K)
       /// and largest equivalent plastic strain rate at a point (1/s).

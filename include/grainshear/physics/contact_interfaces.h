@@ -137,14 +137,16 @@ namespace GrainShear
       project_velocities(const VectorType &u, VectorType &v, const double dt);
 
       /**
-       * Energy the corrections removed beyond the work of their forces,
-       * accumulated since reinit() (J/m; collective): Σ ½ m |Δv|² +
-       * ½ Δt f^n · Δv + f^n · Δs. With work() it is the whole change of the
-       * full-step energy the corrections cause (velocity Verlet, to the
-       * order of the scheme): ΔE = work − loss. It is the perfectly
-       * plastic impact of node pairs meeting (¼ m v² for two equal nodes),
-       * nothing in persistent contact, and the energy of the position-only
-       * corrections (doc/contact_kernel.md, "Energy").
+       * Energy the contact removed from the bodies, accumulated since
+       * reinit() (J/m; collective): the change of the scheme's energy the
+       * corrections and projections cause, with the sign turned, L − W with
+       * W = work() and L = Σ ½ m |Δv|² + ½ Δt f^n · Δv + f^n · Δs
+       * (velocity Verlet, to the order of the scheme: ΔE = W − L), less the
+       * reversible part of the nodes pressed now (the last projection's
+       * ½ m |Δv|²). It is the perfectly plastic impact of node pairs
+       * meeting (¼ m v² for two equal nodes), the friction dissipation
+       * (−W) with μ > 0, and what the rough sliding loses; ≥ 0 when no
+       * contact creates energy (doc/contact_kernel.md, "Energy").
        */
       double
       loss(const MPI_Comm comm) const;
@@ -292,6 +294,8 @@ namespace GrainShear
       double                     accumulated_work = 0., step_work = 0.;
       /// loss(): the part every rank sums alike, and its owned-DoF part.
       double                     accumulated_loss = 0., accumulated_owned_loss = 0.;
+      /// ½ m |Δv|² of the last project_velocities() (same on every rank).
+      double                     last_projection_loss = 0.;
       unsigned int               unconverged_steps = 0;
     };
   } // namespace Physics
