@@ -1,4 +1,4 @@
-// Benchmark of the polycrystal geometry (issue 3): generates the full-scale
+// Benchmark of the polycrystal geometry (doc/polycrystal.md): generates the full-scale
 // specimen of experiment 7-1025 (L = 100 µm wide, periodic in x, H = 540 µm
 // thick, 2 µm grains, refined until no element size h_k = P_k / 4 exceeds
 // 0.5 µm) and prints the grain and cell counts, the shape quality

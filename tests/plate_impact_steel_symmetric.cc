@@ -1,5 +1,5 @@
 // Steel-steel bonded symmetric impact, periodic in x, absorbing top and bottom.
-// Reference (1-D elastic wave theory, DESIGN.md section 1): with equal
+// Reference (1-D elastic wave theory, doc/model.md): with equal
 // impedances the interface jumps to v0/2, so the free-surface velocities at
 // y = 0 (2 x particle velocity) settle at V0 cos(a) = 140.76 m/s and
 // V0 sin(a) = 45.73 m/s (V0 = 148 m/s, a = 18 deg); the normal wave reaches

@@ -4,7 +4,7 @@
 // on a fine sampling (8192 points) and on mesh-like nodes every 0.5 um (the
 // paper's converged element size is below 1 um, Sec. 3), and
 // check_measures() accepts the nodes. The reference is the request itself
-// and the 10 % tolerance of issue 4. The number of peaks is derived, not
+// and the 10 % tolerance of Geometry/Roughness (doc/roughness.md). The number of peaks is derived, not
 // measured: n = the integer nearest L/lambda that gives L/n within 10 % of
 // lambda (60/15 = 4, 60/20 = 3, 60/10 = 6, 60/30 = 2, 100/15 = 6.67 -> 7
 // with L/7 = 14.29 um, -4.8 %; 50/10 = 5; 40/5 = 8; 100/25 = 4; 60/12 = 5),

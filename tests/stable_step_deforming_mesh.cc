@@ -16,10 +16,10 @@
 //   ratio 4.3, checked in [3, 5.5]; the ratio 0.9 / 0.45 is 5.8, outside the
 //   asymptotic range) and is below 1 % of E0 at safety 0.45 (measured
 //   4.24 %, 0.73 %, 0.17 % at 0.9, 0.45, 0.225).
+#include <iostream>
+
 #include "simulation.h"
 #include "tests.h"
-
-#include <iostream>
 
 namespace
 {
@@ -43,15 +43,16 @@ namespace
            "  set Pressure-shear angle = 0\nend\n"
            "subsection Solver\n  subsection Time stepping\n"
            "    set End time = 0.006\n    set Safety factor = " +
-           std::to_string(safety) + "\n    set Stable step interval = " +
-           std::to_string(interval) + "\n  end\nend\n" +
+           std::to_string(safety) +
+           "\n    set Stable step interval = " + std::to_string(interval) +
+           "\n  end\nend\n" +
            GrainShearTests::quiet_output("output_deforming_mesh", 1e-5);
   }
 
   double
   worst_error(const std::vector<Row> &rows)
   {
-    const double E0 = rows.front().kinetic_energy;
+    const double E0    = rows.front().kinetic_energy;
     double       worst = 0;
     for (const Row &r : rows)
       worst = std::max(worst, std::abs(r.energy_balance_error) / E0);
@@ -69,7 +70,7 @@ main(int argc, char **argv)
   // further, so dt = its time difference.
   GrainShear::Solver::StableTimeStep dt;
   const auto rows = GrainShearTests::run_simulation(soft_stack(0.9, 1), &dt);
-  double smallest = std::numeric_limits<double>::max(), first = 0;
+  double     smallest = std::numeric_limits<double>::max(), first = 0;
   for (unsigned int k = 1; k < rows.size(); ++k)
     if (rows[k].step == rows[k - 1].step + 1)
       {
@@ -78,11 +79,11 @@ main(int argc, char **argv)
           first = step;
         smallest = std::min(smallest, step);
       }
-  dealii::deallog << "adapted: reached " << rows.back().time * 1e9
-                  << " ns in " << rows.back().step
+  dealii::deallog << "adapted: reached " << rows.back().time * 1e9 << " ns in "
+                  << rows.back().step
                   << " steps, smallest step / reference step = "
-                  << smallest / first << ", below 0.7: " << (smallest / first < 0.7)
-                  << std::endl;
+                  << smallest / first
+                  << ", below 0.7: " << (smallest / first < 0.7) << std::endl;
 
   // Reference step throughout: unstable.
   std::string stop;
@@ -94,23 +95,26 @@ main(int argc, char **argv)
     {
       stop = e.what();
     }
-  const auto   at   = stop.find("(step ");
-  const int    step = at == std::string::npos ? -1 : std::stoi(stop.substr(at + 6));
+  const auto at = stop.find("(step ");
+  const int  step =
+    at == std::string::npos ? -1 : std::stoi(stop.substr(at + 6));
   dealii::deallog << "reference step: stopped unstable: " << !stop.empty()
-                  << ", at step " << step << ", within 10 steps: "
-                  << (step > 0 && step <= 10) << ", names an inverted element: "
+                  << ", at step " << step
+                  << ", within 10 steps: " << (step > 0 && step <= 10)
+                  << ", names an inverted element: "
                   << (stop.find("inverted") != std::string::npos) << std::endl;
   std::cout << stop << std::endl;
 
   // Energy: second-order convergence of the balance error of adapted runs.
-  const double e09  = worst_error(rows);
-  const double e045 = worst_error(GrainShearTests::run_simulation(soft_stack(0.45, 1)));
+  const double e09 = worst_error(rows);
+  const double e045 =
+    worst_error(GrainShearTests::run_simulation(soft_stack(0.45, 1)));
   const double e0225 =
     worst_error(GrainShearTests::run_simulation(soft_stack(0.225, 1)));
-  dealii::deallog << "energy: max |balance error| / E0 (%) at safety 0.9, 0.45, "
-                     "0.225: "
-                  << 100 * e09 << ", " << 100 * e045 << ", " << 100 * e0225
-                  << std::endl;
+  dealii::deallog
+    << "energy: max |balance error| / E0 (%) at safety 0.9, 0.45, "
+       "0.225: "
+    << 100 * e09 << ", " << 100 * e045 << ", " << 100 * e0225 << std::endl;
   dealii::deallog << "energy: ratio 0.45 / 0.225 = " << e045 / e0225
                   << ", second order (in [3, 5.5]): "
                   << (e045 / e0225 > 3 && e045 / e0225 < 5.5)

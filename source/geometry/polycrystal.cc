@@ -52,10 +52,10 @@ namespace GrainShear
       prm.add_parameter("Element size",
                         element_size_um,
                         "h: largest element size h_k = P_k / 4 (P_k the "
-                        "perimeter of cell k, DESIGN.md section 3) wanted in "
+                        "perimeter of cell k, doc/polycrystal.md) wanted in "
                         "the specimen after refinement (µm); it sets the "
                         "number of uniform refinements of the grain mesh. "
-                        "Issue 3: 0.5.",
+                        "Full-scale 7-1025 specimen: 0.5.",
                         Patterns::Double(1e-4));
       prm.add_parameter("Minimum edge length",
                         min_edge_length_ratio,

@@ -57,7 +57,7 @@ namespace GrainShear
     history_values(const HistoryRow &r)
     {
       // The free surface of an elastic far field moves at twice the particle
-      // velocity of the incident wave (DESIGN.md section 1).
+      // velocity of the incident wave (doc/model.md).
       return {double(r.step),
               1e6 * r.time,
               r.normal_velocity_rear,

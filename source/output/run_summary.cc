@@ -43,8 +43,8 @@ namespace GrainShear
           << '\n'
           << "steps = " << last.step << '\n'
           << "end time (us) = " << 1e6 * last.time << '\n'
-          << "time step, reference mesh (ns) = " << 1e9 * facts.initial_time_step
-          << '\n'
+          << "time step, reference mesh (ns) = "
+          << 1e9 * facts.initial_time_step << '\n'
           << "time step, final (ns) = " << 1e9 * facts.final_time_step << '\n'
           << "rear normal velocity, final (m/s) = " << last.normal_velocity_rear
           << '\n'

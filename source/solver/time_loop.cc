@@ -809,7 +809,7 @@ namespace GrainShear
           fields[7].second[i]  = plastic.first;
           fields[8].second[i]  = plastic.second;
           fields[9].second[i]  = bulk.cell_plastic_work_rate(c);
-          // Grain orientation (DESIGN.md section 2): which crystal axis lies
+          // Grain orientation (doc/model.md): which crystal axis lies
           // along z, and the in-plane angle; -1 in steel and isotropic grains.
           const bool grain = anisotropic && grain_of_cell[c] !=
                                               numbers::invalid_unsigned_int;

@@ -27,8 +27,8 @@ namespace GrainShear
     constexpr dealii::types::boundary_id grain_boundary_id = 4;
 
     /**
-     * Microstructure and mesh of the ceramic specimen (DESIGN.md sections 2
-     * and 3, paper Sec. 2.1 and Figs. 4 and 13), in the paper's units (µm) as
+     * Microstructure and mesh of the ceramic specimen (doc/polycrystal.md,
+     * paper Sec. 2.1 and Figs. 4 and 13), in the paper's units (µm) as
      * read from the parameter file, subsection "Geometry/Polycrystal".
      *
      * Grain size. The mean grain size d is the square root of the mean grain
@@ -204,7 +204,7 @@ namespace GrainShear
       /// Shortest and longest edge (m).
       double min_edge = 0;
       double max_edge = 0;
-      /// Element size h_k = P_k / 4 (DESIGN.md section 3; the mean edge
+      /// Element size h_k = P_k / 4 (doc/model.md; the mean edge
       /// length): mean and largest (m).
       double mean_h = 0;
       double max_h  = 0;

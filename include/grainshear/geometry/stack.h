@@ -58,7 +58,7 @@ namespace GrainShear
     surface_name(const unsigned int surface);
 
     /**
-     * Geometry of the plate stack of DESIGN.md section 1 (paper Sec. 2.3,
+     * Geometry of the plate stack of doc/model.md (paper Sec. 2.3,
      * Fig. 3), in the paper's units (µm) as read from the parameter file,
      * subsection "Geometry/Stack".
      */
@@ -128,7 +128,7 @@ namespace GrainShear
     };
 
     /**
-     * Build the plate stack of DESIGN.md section 1: target [0, H1], specimen
+     * Build the plate stack of doc/model.md: target [0, H1], specimen
      * [H1, H1 + H], flyer [H1 + H + g, H*] (reference heights), periodic in x
      * (add_periodicity), material ids = Body, boundary ids = BoundaryId, and
      * refine (anvils and a structured specimen: Global refinements; a

@@ -38,7 +38,7 @@ namespace GrainShear
      *
      * Eqs. 1-2 are the gradient of the potential Φ(u) = δ_n ∫₀^λ T(l) dl:
      * T_n = ∂Φ/∂u_n = (u_n/δ_n) T/λ and T_t = ∂Φ/∂u_t = α (u_t/δ_t) T/λ.
-     * Hence (DESIGN.md Sec. 2) the work of separation is Φ(1) =
+     * Hence (doc/model.md) the work of separation is Φ(1) =
      * ½ T_max δ_n = G_IC on every monotonic path, mode I, mode II or mixed,
      * whatever ξ, δ_t and λ_cr are, given δ_n = 2 G_IC/T_max and
      * G_IC = K_IC²(1 − ν²)/E (plane strain). ξ and δ_t only set the peak shear

@@ -20,7 +20,7 @@ namespace GrainShear
   namespace Physics
   {
     /**
-     * Nodal forces of the cohesive grain boundaries (DESIGN.md sections 2-3,
+     * Nodal forces of the cohesive grain boundaries (doc/model.md,
      * paper Sec. 2.1, Eqs. 1-2) on the polycrystal specimen, whose grains own
      * their vertices, so that the displacement jumps across every
      * grain-boundary face (boundary id Geometry::grain_boundary_id, and the

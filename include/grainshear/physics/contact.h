@@ -208,8 +208,9 @@ namespace GrainShear
      * than the tolerance, up to max_sweeps; the penetration left is
      * returned.
      *
-     * No mesh and no MPI: the caller gathers the surface nodes (DESIGN.md
-     * section 3). After reinit() nothing is allocated (unless debug_log).
+     * No mesh and no MPI: the caller gathers the surface nodes
+     * (ContactInterfaces). After reinit() nothing is allocated (unless
+     * debug_log).
      */
     class ContactKernel
     {
