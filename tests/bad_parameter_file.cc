@@ -8,7 +8,10 @@
 // way. What only mesh building can find (a roughness the width cannot carry,
 // a rough upper surface on a bonded interface) also exits with 2 and a message
 // naming the subsection; it comes after the output directory exists, so those
-// cases write elsewhere. A correct file followed by --print-parameters and
+// cases write elsewhere. Values that parse but make no physical or practical
+// sense (a melting point below the reference temperature, sizes that would
+// ask for 1e11 cells or more, an initial temperature above melting, an end
+// time of 1e300 us) are refused the same way. A correct file followed by --print-parameters and
 // --help must exit 0.
 #include <sys/wait.h>
 
@@ -72,6 +75,30 @@ main()
         "subsection Output\n  set Directory = must_not_exist\nend\n"
         "subsection Geometry\n  subsection Stack\n"
         "    set Specimen mesh = polycrystal\n  end\nend\n");
+  // Values that parse but make no sense: a law constant the law refuses,
+  // sizes that would allocate the machine away (once a segmentation fault
+  // and an out-of-memory death), the anvils starting molten.
+  check("melting_below_reference.prm",
+        "subsection Output\n  set Directory = must_not_exist\nend\n"
+        "subsection Materials\n  subsection Steel\n"
+        "    set Melting temperature = 200\n  end\nend\n");
+  check("huge_width.prm",
+        "subsection Output\n  set Directory = must_not_exist\nend\n"
+        "subsection Geometry\n  subsection Stack\n    set Width = 1e300\n"
+        "  end\nend\n");
+  check("tiny_element.prm",
+        "subsection Output\n  set Directory = must_not_exist\nend\n"
+        "subsection Geometry\n  subsection Stack\n    set Element size = 0.001\n"
+        "    set Maximum element size = 0.001\n  end\nend\n");
+  check("molten_start.prm",
+        "subsection Output\n  set Directory = must_not_exist\nend\n"
+        "subsection Physics\n  subsection Heat\n"
+        "    set Initial temperature = 5000\n  end\nend\n");
+  // Found once the step is known, after the output directory exists.
+  check("endless_run.prm",
+        "subsection Output\n  set Directory = setup_errors\nend\n"
+        "subsection Solver\n  subsection Time stepping\n"
+        "    set End time = 1e300\n  end\nend\n");
   // λ = 15 µm on a 50 µm wide cell: 50/3 and 50/4 are both more than 10 %
   // off (doc/roughness.md).
   check("roughness_width.prm",

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <functional>
 #include <limits>
 #include <iomanip>
@@ -79,6 +81,14 @@ namespace GrainShear
                         "Cap on the graded element size in y (µm); must not be "
                         "smaller than the element size.",
                         Patterns::Double(1e-4));
+      prm.add_parameter("Cell limit",
+                        cell_limit,
+                        "Setup refuses a mesh estimated above this many cells "
+                        "(the specimen at Element size, the anvils at Maximum "
+                        "element size, times 4^Global refinements): a typo in "
+                        "a size must not allocate the machine away. About "
+                        "2 kB of memory per cell; raise it for larger runs.",
+                        Patterns::Double(1.));
       prm.add_parameter("Global refinements",
                         global_refinements,
                         "Number of uniform refinements of the coarse mesh of "
@@ -140,6 +150,29 @@ namespace GrainShear
       AssertThrow(element_size_um <= std::min(width_um, anvil_height_um),
                   ExcMessage("Geometry/Stack/Element size must not exceed "
                              "the width or the anvil layer height."));
+      const double cells = estimated_cells();
+      const auto   g     = [](const double x) {
+        std::ostringstream o;
+        o << std::setprecision(3) << x;
+        return o.str();
+      };
+      AssertThrow(std::isfinite(cells) && cells <= cell_limit,
+                  ExcMessage("Geometry/Stack: the mesh would have at least " +
+                             g(cells) + " cells (Width / Element size = " +
+                             g(width_um / element_size_um) +
+                             " across), more than Geometry/Stack/Cell limit = " +
+                             g(cell_limit) +
+                             ". Check the sizes, or raise the limit."));
+    }
+
+    double
+    StackParameters::estimated_cells() const
+    {
+      const double across = std::ceil(width_um / element_size_um);
+      const double up     = specimen_height_um / element_size_um +
+                        (with_flyer ? 2. : 1.) * anvil_height_um /
+                          max_element_size_um;
+      return across * std::max(1., up) * std::pow(4., global_refinements);
     }
 
     double

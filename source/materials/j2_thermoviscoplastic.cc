@@ -40,7 +40,11 @@ namespace GrainShear
       AssertThrow(p.hardening_exponent > 0.,
                   dealii::ExcMessage("J2 steel: beta must be positive."));
       AssertThrow(p.melting_temperature > p.reference_temperature,
-                  dealii::ExcMessage("J2 steel: need Tm > T0."));
+                  dealii::ExcMessage(
+                    "Materials/Steel/Melting temperature (" +
+                    std::to_string(int(p.melting_temperature)) +
+                    " K) must exceed Reference temperature (" +
+                    std::to_string(int(p.reference_temperature)) + " K)."));
       AssertThrow(p.thermal_softening_exponent > 0.,
                   dealii::ExcMessage("J2 steel: gamma must be positive."));
       AssertThrow(p.melt_residual_fraction > 0. &&

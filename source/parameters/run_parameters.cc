@@ -1,3 +1,4 @@
+#include <grainshear/materials/law_table.h>
 #include <grainshear/parameters/run_parameters.h>
 
 #include <fstream>
@@ -42,9 +43,19 @@ namespace GrainShear
       facet_strength.parse_parameters(prm);
       prm.leave_subsection();
       prm.leave_subsection();
-      // The laws check their own constants.
+      // The laws check their own constants: built once here, so that a bad
+      // constant is an input error before anything is written.
       const Materials::CohesiveTriangular law(cohesive);
       (void)law;
+      const Materials::LawTable laws(steel, ceramic);
+      (void)laws;
+      AssertThrow(heat.initial_temperature < steel.melting_temperature,
+                  ExcMessage("Physics/Heat/Initial temperature (" +
+                             std::to_string(int(heat.initial_temperature)) +
+                             " K) must be below Materials/Steel/Melting "
+                             "temperature (" +
+                             std::to_string(int(steel.melting_temperature)) +
+                             " K): the anvils would start molten."));
       stack.check();
       if (stack.specimen_mesh == "polycrystal")
         polycrystal.check();

@@ -252,6 +252,19 @@ namespace GrainShear
                               Physics::GrainBoundaryTies::Stage::initial);
         }
 
+      // The step counter and the outputs must stay meaningful.
+      const double n_steps =
+        1e-6 * run_parameters.time_stepping.end_time_us / stable_step.dt;
+      if (!(n_steps < 2e9) && run_parameters.time_stepping.max_steps == 0)
+        {
+          std::ostringstream m;
+          m << std::setprecision(3) << "Solver/Time stepping/End time = "
+            << run_parameters.time_stepping.end_time_us << " us needs about "
+            << n_steps << " steps of " << 1e9 * stable_step.dt
+            << " ns, more than a run can count (2e9); shorten it or set "
+               "Maximum steps.";
+          AssertThrow(false, ExcMessage(m.str()));
+        }
       initial_time_step  = stable_step.dt;
       reported_time_step = stable_step.dt;
       current_time  = 0;

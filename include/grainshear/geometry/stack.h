@@ -84,6 +84,8 @@ namespace GrainShear
       /// structured (a graded block; each coarse cell is a grain) or
       /// polycrystal (Voronoi grains, Geometry/Polycrystal).
       std::string specimen_mesh = "structured";
+      /// Setup refuses a stack mesh estimated above this many cells.
+      double cell_limit = 2e7;
 
       void
       declare(dealii::ParameterHandler &prm);
@@ -95,6 +97,11 @@ namespace GrainShear
       /// H* = H + 2 H1 + g (m).
       double
       total_height() const;
+
+      /// A lower bound of the cell count of the stack mesh: the specimen at
+      /// Element size, the anvils at Maximum element size, refined.
+      double
+      estimated_cells() const;
     };
 
     /**
