@@ -71,7 +71,22 @@ namespace GrainShear
       prm.declare_entry("Friction coefficient",
                         "0",
                         dealii::Patterns::Double(0.),
-                        "Coulomb mu on failed facets (0: frictionless).");
+                        "Coulomb mu on failed facets (0: frictionless): of "
+                        "the crack-face contact with Crack face contact = "
+                        "true, else of the failed points' return mapping.");
+      prm.declare_entry(
+        "Crack face contact",
+        "true",
+        dealii::Patterns::Bool(),
+        "true: once a point of a facet has failed, the faces of the facet "
+        "join a node-to-segment contact (Physics/Contact kernel, the "
+        "Friction coefficient above) against the failed faces of the grains "
+        "they border, however far they slide (the paper's impenetrability "
+        "condition at large displacements, Secs. 2.3-2.4), and failed points "
+        "carry no force. false: failed points keep the compressive penalty "
+        "and friction on their original node pair only, which holds only "
+        "while the faces stay within a facet of each other "
+        "(doc/cohesive.md, \"Crack faces\").");
       prm.declare_entry(
         "Minimum critical opening",
         "0",
@@ -99,6 +114,7 @@ namespace GrainShear
       initial_stiffness    = prm.get_double("Initial stiffness") * 1e15;
       max_lambda_cr        = prm.get_double("Maximum critical lambda");
       friction_coefficient = prm.get_double("Friction coefficient");
+      crack_face_contact   = prm.get_bool("Crack face contact");
       minimum_critical_opening =
         prm.get_double("Minimum critical opening") * 1e-9;
     }

@@ -346,17 +346,26 @@ namespace GrainShear
               CohesiveTriangular::Output out;
               cohesive_law->update(
                 facet_law[k], in, state_old[2 * k + e], state_new[2 * k + e], out);
-              const Tensor<1, 2> T =
-                (out.normal_traction * w) * kin.n + (out.tangential_traction * w) * kin.t;
-              for (unsigned int a = 0; a < 2; ++a)
-                for (unsigned int c = 0; c < 2; ++c)
-                  {
-                    f.local_element(idx[2 * a + c]) += T[c] * N[4 * e + a];
-                    f.local_element(idx[4 + 2 * a + c]) -= T[c] * N[4 * e + 2 + a];
-                  }
-              sums.stored_energy += out.stored_energy * w;
+              // A failed point left to the crack-face contact carries
+              // nothing: no penalty, no friction, nothing stored.
+              const bool free =
+                failed_points_free &&
+                out.status == CohesiveTriangular::Status::failed;
+              if (!free)
+                {
+                  const Tensor<1, 2> T = (out.normal_traction * w) * kin.n +
+                                         (out.tangential_traction * w) * kin.t;
+                  for (unsigned int a = 0; a < 2; ++a)
+                    for (unsigned int c = 0; c < 2; ++c)
+                      {
+                        f.local_element(idx[2 * a + c]) += T[c] * N[4 * e + a];
+                        f.local_element(idx[4 + 2 * a + c]) -=
+                          T[c] * N[4 * e + 2 + a];
+                      }
+                  sums.stored_energy += out.stored_energy * w;
+                  sums.friction_work += out.friction_work * w;
+                }
               sums.dissipated_energy += out.dissipated_energy * w;
-              sums.friction_work += out.friction_work * w;
               if (out.status == CohesiveTriangular::Status::softening)
                 sums.softening_length += w;
               else if (out.status == CohesiveTriangular::Status::failed)
@@ -367,6 +376,18 @@ namespace GrainShear
           sums.n_failed += (status == 2);
         }
       return sums;
+    }
+
+    void
+    CohesiveForce::append_new_failures(std::vector<std::uint64_t> &ids)
+    {
+      reported.resize(state_old.size(), 0);
+      for (unsigned int q = 0; q < state_old.size(); ++q)
+        if (!reported[q] && state_old[q].lambda_max >= 1.)
+          {
+            reported[q] = 1;
+            ids.push_back(facets[q / 2].facet_id);
+          }
     }
 
     CohesiveForce::StiffnessLimit

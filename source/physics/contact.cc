@@ -148,9 +148,12 @@ namespace GrainShear
           AssertThrow(!s.periodic || period > 0.,
                       ExcMessage("ContactKernel: a periodic surface needs a "
                                  "period L > 0."));
-          AssertThrow(!s.periodic || s.nodes.size() >= 3,
-                      ExcMessage("ContactKernel: a periodic surface needs at "
-                                 "least three nodes."));
+          AssertThrow(!(s.periodic || s.closed) || s.nodes.size() >= 3,
+                      ExcMessage("ContactKernel: a periodic or closed surface "
+                                 "needs at least three nodes."));
+          AssertThrow(!(s.periodic && s.closed),
+                      ExcMessage("ContactKernel: a surface is periodic or "
+                                 "closed, not both."));
           result.node_ids.insert(result.node_ids.end(),
                                  s.nodes.begin(),
                                  s.nodes.end());
@@ -185,16 +188,14 @@ namespace GrainShear
               position_in[i][l] = k;
             }
           const unsigned int n_nodes = nodes.size();
-          const unsigned int n_seg =
-            surfaces[i].periodic ? n_nodes : n_nodes - 1;
+          const bool loop = surfaces[i].periodic || surfaces[i].closed;
+          const unsigned int n_seg = loop ? n_nodes : n_nodes - 1;
           for (unsigned int e = 0; e < n_seg; ++e)
             {
               seg_a[i].push_back(local[i][e]);
               seg_b[i].push_back(local[i][(e + 1) % n_nodes]);
-              seg_prev[i].push_back(
-                e > 0 ? int(e) - 1 : (surfaces[i].periodic ? n_seg - 1 : -1));
-              seg_next[i].push_back(
-                e + 1 < n_seg ? int(e) + 1 : (surfaces[i].periodic ? 0 : -1));
+              seg_prev[i].push_back(e > 0 ? int(e) - 1 : (loop ? n_seg - 1 : -1));
+              seg_next[i].push_back(e + 1 < n_seg ? int(e) + 1 : (loop ? 0 : -1));
             }
           max_segments = std::max(max_segments, n_seg);
           max_nodes    = std::max(max_nodes, n_nodes);
@@ -791,7 +792,7 @@ namespace GrainShear
               for (const int e : {int(k) - 1, int(k)})
                 {
                   const bool inside = e >= 0 && e + 1 < int(N);
-                  if (!inside && !surfaces[i].periodic)
+                  if (!inside && !surfaces[i].periodic && !surfaces[i].closed)
                     continue;
                   const unsigned int ka = (e + N) % N, kb = (e + 1 + N) % N;
                   n +=

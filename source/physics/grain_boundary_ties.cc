@@ -553,6 +553,17 @@ namespace GrainShear
                 retied[c] = 1;
 
               const double w = p.weight;
+              // A failed point left to the crack-face contact carries
+              // nothing (CohesiveForce::set_failed_points_free()).
+              const bool free = failed_points_free &&
+                                out.status == CohesiveTriangular::Status::failed;
+              if (free)
+                {
+                  out.normal_traction     = 0.;
+                  out.tangential_traction = 0.;
+                  out.stored_energy       = 0.;
+                  out.friction_work       = 0.;
+                }
               if (out.normal_traction != 0. || out.tangential_traction != 0.)
                 {
                   const Tensor<1, 2> T = (out.normal_traction * w) * kin.n +
@@ -581,6 +592,18 @@ namespace GrainShear
         }
       sums.dissipated_energy += retie_dissipation;
       return sums;
+    }
+
+    void
+    GrainBoundaryTies::append_new_failures(std::vector<std::uint64_t> &ids)
+    {
+      reported.resize(state_old.size(), 0);
+      for (unsigned int q = 0; q < state_old.size(); ++q)
+        if (!reported[q] && state_old[q].mode == CohesiveExtrinsic::Mode::failed)
+          {
+            reported[q] = 1;
+            ids.push_back(facets[points[q].facet].facet_id);
+          }
     }
 
     GrainBoundaryTies::Statistics

@@ -106,6 +106,14 @@ namespace GrainShear
       mass.update_ghost_values();
       if (with_contact)
         contact.reinit(dofs, run_parameters.contact, mass);
+      if (with_crack)
+        {
+          // The kernel's numerics, the grain boundaries' friction.
+          Physics::ContactParameters crack_parameters = run_parameters.contact;
+          crack_parameters.friction_coefficient =
+            run_parameters.cohesive.friction_coefficient;
+          crack.reinit(dofs, crack_parameters, mass);
+        }
       dofs.initialize_vector(inverse_mass);
       for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
         inverse_mass.local_element(i) =
@@ -320,6 +328,10 @@ namespace GrainShear
                 << 1e-15 * stats.min_penalty << " to "
                 << 1e-15 * stats.max_penalty << " GPa/um" << std::endl;
         }
+      if (with_crack)
+        pcout << "Grain boundaries: crack-face contact on failed facets, "
+              << "friction coefficient "
+              << run_parameters.cohesive.friction_coefficient << std::endl;
       if (with_contact)
         pcout << "Contact: " << contact.interfaces().size()
               << " interface(s), "
@@ -457,6 +469,40 @@ namespace GrainShear
         cohesive.reinit(dofs,
                         run_parameters.cohesive,
                         run_parameters.facet_strength);
+      // Failed facets: their faces join the crack-face contact, their
+      // points carry nothing (doc/cohesive.md, "Crack faces").
+      with_crack = with_cohesive && run_parameters.cohesive.crack_face_contact;
+      if (with_crack)
+        crack.collect(cohesive, 1e-6 * stack.width_um, comm);
+      cohesive.set_failed_points_free(with_crack);
+      ties.set_failed_points_free(with_crack);
+    }
+
+    void
+    TimeLoop::correct_crack_faces(const double dt)
+    {
+      TimerOutput::Scope scope(timer, "Grain boundaries - crack-face contact");
+      new_failures.clear();
+      if (with_ties)
+        ties.append_new_failures(new_failures);
+      else
+        cohesive.append_new_failures(new_failures);
+      crack.correct(u, v, f, dt, new_failures);
+      const double tolerance = run_parameters.contact.penetration_stop * 1e-6 *
+                               run_parameters.polycrystal.element_size_um;
+      if (crack.penetration_exceeded(tolerance))
+        {
+          current_time += dt;
+          ++step;
+          write_fields();
+          throw SimulationUnstable(
+            "Crack-face penetration beyond the tolerance (" +
+            std::to_string(1e6 * tolerance) + " µm) at t = " +
+            std::to_string(1e6 * current_time) + " us (step " +
+            std::to_string(step) + "): " + crack.penetration_diagnostic() +
+            ". Fields up to here are in " + run_parameters.output.directory +
+            "/.");
+        }
     }
 
     void
@@ -546,6 +592,8 @@ namespace GrainShear
                 run_parameters.output.directory + "/.");
             }
         }
+      if (with_crack)
+        correct_crack_faces(dt);
       if (with_ties)
         {
           TimerOutput::Scope scope(timer, "Grain boundaries - ties");
@@ -712,11 +760,17 @@ namespace GrainShear
               row.interface_shear_traction  = -row.contact[0].shear_traction;
             }
         }
+      if (with_crack)
+        {
+          row.crack_contact_work = crack.work();
+          row.crack_contact_loss = crack.loss();
+        }
       row.energy_balance_error =
         row.kinetic_energy + row.stored_energy + row.cohesive_stored_energy +
         row.plastic_work + row.cohesive_dissipated_energy +
-        row.grain_boundary_friction_work + row.contact_loss - initial_energy -
-        row.boundary_work - row.contact_work;
+        row.grain_boundary_friction_work + row.contact_loss +
+        row.crack_contact_loss - initial_energy - row.boundary_work -
+        row.contact_work - row.crack_contact_work;
       for (unsigned int b = 0; b < 3; ++b)
         {
           row.max_temperature[b]         = maxima[b];

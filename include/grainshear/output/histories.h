@@ -49,6 +49,10 @@ namespace GrainShear
       /// the perfectly plastic impact of node pairs meeting, ≥ 0
       /// (doc/contact_kernel.md, "Energy").
       double contact_loss = 0;
+      /// The same two for the crack-face contact of failed grain boundaries
+      /// (Physics::CrackFaceContact), accumulated (J/m).
+      double crack_contact_work = 0;
+      double crack_contact_loss = 0;
       /// Steps whose contact sweeps left a penetration above the tolerance.
       unsigned int contact_unconverged_steps = 0;
       /// Per contact interface (0: target-specimen, 1: specimen-flyer), zero
@@ -63,7 +67,7 @@ namespace GrainShear
       };
       ContactMeasures contact[2];
       /// E_kin + E_stored + ψ_coh + W_plastic + D_coh + W_friction +
-      /// L_contact − E_0 − W_boundary − W_contact (J/m)
+      /// L_contact + L_crack − E_0 − W_boundary − W_contact − W_crack (J/m)
       double energy_balance_error = 0;
       /// Per body (target, specimen, flyer): largest nodal temperature (K)
       /// and largest equivalent plastic strain rate at a point (1/s).

@@ -165,6 +165,21 @@ namespace GrainShear
         state_old.swap(state_new);
       }
 
+      /// With @p free, failed points carry no force (no compressive
+      /// penalty, no friction, nothing stored): the crack-face contact
+      /// (CrackFaceContact) acts on their faces instead. Default: the
+      /// law's failed branch (doc/cohesive.md, "Crack faces").
+      void
+      set_failed_points_free(const bool free)
+      {
+        failed_points_free = free;
+      }
+
+      /// Append to @p ids the facet id of every point whose committed
+      /// history has failed since the last call (CrackFaceContact).
+      void
+      append_new_failures(std::vector<std::uint64_t> &ids);
+
       /// The cohesive contribution to the stable time step.
       struct StiffnessLimit
       {
@@ -305,6 +320,9 @@ namespace GrainShear
       std::vector<double> geometry;
       /// Per point (2 per facet).
       std::vector<Materials::CohesiveTriangular::State> state_old, state_new;
+
+      bool                       failed_points_free = false;
+      std::vector<unsigned char> reported; ///< per point: failure reported
 
       unsigned int n_global_facets = 0;
       double       global_length   = 0;

@@ -63,6 +63,11 @@ namespace GrainShear
      * last node joins the first one, one period L further in x (the last
      * segment spans x = L ≡ 0). A periodic mesh has one node for x = 0 and
      * x = L: list it once.
+     *
+     * closed = true closes the polyline on itself: the last node joins the
+     * first one with no shift (a loop, e.g. the whole boundary of a grain;
+     * at least three nodes). Differences of positions are always taken to
+     * the nearest periodic image, so a loop may straddle x = 0/L.
      */
     struct ContactSurface
     {
@@ -74,6 +79,7 @@ namespace GrainShear
 
       std::vector<unsigned int> nodes;
       bool                      periodic = false;
+      bool                      closed   = false;
       Outward                   outward  = Outward::left;
     };
 

@@ -148,6 +148,17 @@ namespace GrainShear
         state_old.swap(state_new);
       }
 
+      /// As CohesiveForce::set_failed_points_free().
+      void
+      set_failed_points_free(const bool free)
+      {
+        failed_points_free = free;
+      }
+
+      /// As CohesiveForce::append_new_failures(), for the points homed here.
+      void
+      append_new_failures(std::vector<std::uint64_t> &ids);
+
       /// Global figures for the start-up report (collective).
       struct Statistics
       {
@@ -218,6 +229,8 @@ namespace GrainShear
       /// Relative kinetic energy lost when unloading points were tied again
       /// (J/m, local, cumulative).
       double retie_dissipation = 0;
+      bool                       failed_points_free = false;
+      std::vector<unsigned char> reported; ///< per point: failure reported
       unsigned int n_global_clusters = 0, n_global_points = 0,
                    global_max_cluster = 0;
 

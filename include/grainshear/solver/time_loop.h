@@ -13,6 +13,7 @@
 #include <grainshear/physics/bulk_force.h>
 #include <grainshear/physics/cohesive_force.h>
 #include <grainshear/physics/contact_interfaces.h>
+#include <grainshear/physics/crack_face_contact.h>
 #include <grainshear/physics/dof_tables.h>
 #include <grainshear/physics/grain_boundary_ties.h>
 #include <grainshear/physics/heat_conduction.h>
@@ -154,6 +155,17 @@ namespace GrainShear
       {
         return with_contact;
       }
+      /// The crack-face contact (valid with Crack face contact = true).
+      const Physics::CrackFaceContact &
+      crack_face_contact() const
+      {
+        return crack;
+      }
+      bool
+      has_crack_face_contact() const
+      {
+        return with_crack;
+      }
       const VectorType &
       velocity() const
       {
@@ -182,6 +194,10 @@ namespace GrainShear
       /// tables are built. Before any vector is initialized.
       void
       setup_couplings(const std::vector<unsigned int> &grain_of_coarse);
+      /// The crack-face contact after the prediction (and the interface
+      /// contact): new failures in, correction, penetration stop.
+      void
+      correct_crack_faces(const double dt);
       /// Stop (SimulationUnstable, after writing the fields) on an inverted
       /// element (det F <= 0 at a point) or, with @p with_history_row, a
       /// non-finite energy in the last history row.
@@ -215,6 +231,9 @@ namespace GrainShear
       Physics::GrainBoundaryTies              ties; ///< extrinsic activation
       bool                                    with_ties = false;
       Physics::ContactInterfaces              contact;
+      Physics::CrackFaceContact               crack; ///< failed facets' faces
+      bool                                    with_crack = false;
+      std::vector<std::uint64_t>              new_failures; ///< scratch
       bool                                    with_cohesive = false;
       bool                                    with_contact  = false;
       /// Which of the two interfaces (target, flyer) is a contact one, in

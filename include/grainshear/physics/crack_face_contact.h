@@ -1,0 +1,205 @@
+#ifndef grainshear_physics_crack_face_contact_h
+#define grainshear_physics_crack_face_contact_h
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/tensor.h>
+
+#include <grainshear/physics/cohesive_force.h>
+#include <grainshear/physics/contact.h>
+#include <grainshear/physics/dof_tables.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace GrainShear
+{
+  namespace Physics
+  {
+    /**
+     * Contact of the faces of failed grain boundaries (the paper's
+     * "impenetrability condition ... when there are large displacements",
+     * Secs. 2.3-2.4), by the explicit kernel of contact.h; see
+     * doc/cohesive.md, "Crack faces".
+     *
+     * <h3>Surfaces</h3>
+     * Every facet of CohesiveForce has two faces, one per grain, each a
+     * segment between two nodes of its own grain (grains own their
+     * vertices: the two faces' nodes are distinct and stay so). Once a
+     * point of a facet has failed, both faces of the facet become contact
+     * segments. Per grain, its contact segments, oriented with the grain on
+     * their left, are joined into chains through shared nodes: one kernel
+     * surface per chain (Outward::right), open where the chain meets an
+     * intact facet or the specimen's surface, closed when it runs round
+     * (a detached grain, or a boundary that spans the period). The kernel
+     * pairs every chain of grain a with every chain of grain b for each
+     * pair of grains (a, b) that share a failed facet: a face slides over
+     * any segment of the other grain's failed faces, however far, but not
+     * over intact facets nor over grains it shares no failed facet with.
+     *
+     * <h3>MPI route</h3>
+     * collect() (setup, collective) all-gathers the facets (the records
+     * CohesiveForce::collect() made on their side-0 owners: DoFs, reference
+     * points, normal, grains). Per step, correct() all-gathers the facet
+     * ids that failed since the last step (one integer reduction when none
+     * did), and when the set grew rebuilds the surfaces and the kernel (a
+     * rare event; it allocates), with the list of the surface nodes each
+     * rank owns. Then every rank sends the current x and v of the surface
+     * nodes it owns (MPI_Allgatherv, 4 doubles per node), all run the same
+     * kernel on the same data, and each applies the increments to the
+     * entries it holds, owned and ghost alike, so ghosts stay consistent as
+     * in ContactInterfaces. No extra ghost DoFs are needed.
+     *
+     * <h3>Energy</h3>
+     * As ContactInterfaces: work() = Σ m Δv · (v + Δv), loss() = Σ ½ m |Δv|²
+     * + ½ Δt f^n · Δv + f^n · Δs; ΔE = work − loss.
+     */
+    class CrackFaceContact
+    {
+    public:
+      /**
+       * Setup, collective, after @p cohesive.collect(): gather every facet
+       * (all ranks' records). Throws if a facet end is not a node of both
+       * sides (sides refined differently). @p period L (m) of x, 0 if none.
+       */
+      void
+      collect(const CohesiveForce &cohesive, const double period, const MPI_Comm comm);
+
+      /**
+       * After the lumped @p mass is assembled with its ghosts updated (and
+       * after dofs.add_ghost_indices()): masses of the nodes, local indices,
+       * no failed facet yet. @p parameters are the kernel's
+       * (Physics/Contact) with friction_coefficient replaced by the grain
+       * boundaries' μ.
+       */
+      void
+      reinit(const DofTables         &dofs,
+             const ContactParameters &parameters,
+             const VectorType        &mass);
+
+      /**
+       * One correction (collective). @p newly_failed: ids of facets found
+       * failed by this rank since its last call (any rank may report any
+       * facet, duplicates allowed). On entry the owned entries of @p u,
+       * @p v are the prediction u^n + Δt v^{n+½}, v^{n+½}, their ghosts
+       * current, @p f the owned forces f^n; on return Δv is added to v and
+       * Δt Δv + Δs to u on every local entry (owned and ghost). Returns the
+       * largest penetration left (m).
+       */
+      double
+      correct(VectorType                       &u,
+              VectorType                       &v,
+              const VectorType                 &f,
+              const double                      dt,
+              const std::vector<std::uint64_t> &newly_failed);
+
+      /// Work of the impulses since reinit() (J/m), the same on all ranks.
+      double
+      work() const
+      {
+        return accumulated_work;
+      }
+
+      /// Energy removed beyond the work since reinit() (J/m; collective).
+      double
+      loss() const;
+
+      /// Facets failed so far (global).
+      unsigned int
+      n_failed_facets() const
+      {
+        return n_failed;
+      }
+
+      /// Kernel surfaces (chains) and nodes of the current surfaces.
+      unsigned int
+      n_surfaces() const
+      {
+        return surfaces.size();
+      }
+      unsigned int
+      n_active_nodes() const
+      {
+        return kernel_result.node_ids.size();
+      }
+
+      /// Steps whose sweeps left more than the tolerance, since reinit().
+      unsigned int
+      n_unconverged_steps() const
+      {
+        return unconverged_steps;
+      }
+
+      /// The last kernel result.
+      const ContactResult &
+      result() const
+      {
+        return kernel_result;
+      }
+
+      /// Whether the last correct() left a penetration > @p tolerance (m).
+      bool
+      penetration_exceeded(const double tolerance) const
+      {
+        return active && kernel_result.max_penetration > tolerance;
+      }
+
+      /// Where the largest penetration of the last correct() is.
+      std::string
+      penetration_diagnostic() const;
+
+    private:
+      /// One face of a facet: a segment of one grain, grain on its left.
+      struct Face
+      {
+        unsigned int node[2]; ///< into the node table, in travel order
+        unsigned int grain;
+      };
+
+      /// Rebuild chains, pairs, kernel and owner lists from failed_facet.
+      void
+      rebuild();
+
+      MPI_Comm          comm   = MPI_COMM_SELF;
+      double            period = 0.;
+      ContactParameters prm;
+
+      /// All nodes of all grain-boundary faces, by their x DoF.
+      std::vector<types::global_dof_index> node_dof_x, node_dof_y;
+      std::vector<Tensor<1, 2>>            node_reference;
+      std::vector<double>                  node_mass;
+      /// Local index of the node's x, y entry on this rank, or -1.
+      std::vector<int> local_x, local_y;
+      /// Whether this rank owns the node.
+      std::vector<bool> owned;
+
+      /// Per facet (sorted by id): its id and two faces (side 0, side 1).
+      std::vector<std::uint64_t>        facet_id;
+      std::vector<std::array<Face, 2>>  facet_faces;
+      std::vector<bool>                 failed_facet;
+      unsigned int                      n_failed = 0;
+
+      std::vector<ContactSurface> surfaces;
+      std::vector<unsigned int>   surface_grain;
+      ContactKernel               kernel;
+      ContactResult               kernel_result;
+      bool                        active = false;
+
+      /// Per rank: the surface nodes it owns (gather order), and counts.
+      std::vector<unsigned int> gather_nodes;
+      std::vector<int>          gather_counts, gather_offsets;
+      std::vector<double>       send_buffer, receive_buffer;
+      std::vector<Tensor<1, 2>> position, velocity; ///< per node (table)
+
+      /// Scratch of the failure exchange.
+      std::vector<std::uint64_t> new_ids;
+
+      double       accumulated_work = 0.;
+      double       accumulated_loss = 0., accumulated_owned_loss = 0.;
+      unsigned int unconverged_steps = 0;
+    };
+  } // namespace Physics
+} // namespace GrainShear
+
+#endif

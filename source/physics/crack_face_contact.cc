@@ -1,0 +1,403 @@
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+
+#include <grainshear/physics/crack_face_contact.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace GrainShear
+{
+  namespace Physics
+  {
+    namespace
+    {
+      /// Doubles per gathered facet: id, 2 grains, normal (2), per side and
+      /// node the x and y DoF and the reference position (8 x 2).
+      constexpr unsigned int record_size = 21;
+
+      double
+      minimum_image(double dx, const double L)
+      {
+        if (L > 0.)
+          dx -= L * std::round(dx / L);
+        return dx;
+      }
+    } // namespace
+
+    void
+    CrackFaceContact::collect(const CohesiveForce &cohesive,
+                              const double         L,
+                              const MPI_Comm       communicator)
+    {
+      AssertThrow(L >= 0., ExcMessage("CrackFaceContact: period < 0."));
+      comm   = communicator;
+      period = L;
+
+      // 1. This rank's facets (those it computes), then everyone's.
+      std::vector<double> mine;
+      std::uint64_t       off_node = std::numeric_limits<std::uint64_t>::max();
+      for (const auto &rec : cohesive.facet_records())
+        {
+          mine.insert(mine.end(),
+                      {double(rec.facet_id),
+                       double(rec.grain[0]),
+                       double(rec.grain[1]),
+                       rec.normal[0],
+                       rec.normal[1]});
+          for (unsigned int s = 0; s < 2; ++s)
+            for (unsigned int a = 0; a < 2; ++a)
+              {
+                // The facet end this node sits on (both sides refined alike).
+                int end = -1;
+                for (unsigned int e = 0; e < 2; ++e)
+                  if (std::abs(rec.shape[e][s][a] - 1.) < 1e-12)
+                    end = e;
+                if (end < 0)
+                  off_node = std::min(off_node, rec.facet_id);
+                const Point<2> &X = rec.point[std::max(end, 0)];
+                mine.insert(mine.end(),
+                            {double(rec.dofs[s][a][0]),
+                             double(rec.dofs[s][a][1]),
+                             X[0],
+                             X[1]});
+              }
+        }
+      off_node = Utilities::MPI::min(off_node, comm);
+      AssertThrow(off_node == std::numeric_limits<std::uint64_t>::max(),
+                  ExcMessage("Grain boundaries/Crack face contact: the two "
+                             "sides of facet " +
+                             std::to_string(off_node) +
+                             " are refined differently (its end is not a node "
+                             "of both sides). Refine the specimen uniformly or "
+                             "set Crack face contact = false."));
+      const auto gathered = Utilities::MPI::all_gather(comm, mine);
+      std::vector<const double *> all;
+      for (const auto &g : gathered)
+        for (unsigned int i = 0; i < g.size(); i += record_size)
+          all.push_back(&g[i]);
+      std::sort(all.begin(), all.end(), [](const double *a, const double *b) {
+        return a[0] < b[0];
+      });
+
+      // 2. Node table keyed by x DoF (each side's own nodes: never merged),
+      // and the two faces of each facet oriented with their grain on the
+      // left (outward normal to the right of the direction of travel).
+      std::map<types::global_dof_index, unsigned int> node_of_dof;
+      node_dof_x.clear();
+      node_dof_y.clear();
+      node_reference.clear();
+      facet_id.clear();
+      facet_faces.clear();
+      for (const double *r : all)
+        {
+          facet_id.push_back(static_cast<std::uint64_t>(r[0]));
+          Tensor<1, 2> normal;
+          normal[0] = r[3];
+          normal[1] = r[4];
+          std::array<Face, 2> faces;
+          for (unsigned int s = 0; s < 2; ++s)
+            {
+              unsigned int node[2];
+              Tensor<1, 2> X[2];
+              for (unsigned int a = 0; a < 2; ++a)
+                {
+                  const double *q = r + 5 + 8 * s + 4 * a;
+                  const auto    dx = static_cast<types::global_dof_index>(q[0]);
+                  X[a][0]          = q[2];
+                  X[a][1]          = q[3];
+                  const auto it    = node_of_dof.find(dx);
+                  if (it != node_of_dof.end())
+                    node[a] = it->second;
+                  else
+                    {
+                      node[a]         = node_dof_x.size();
+                      node_of_dof[dx] = node[a];
+                      node_dof_x.push_back(dx);
+                      node_dof_y.push_back(
+                        static_cast<types::global_dof_index>(q[1]));
+                      node_reference.push_back(X[a]);
+                    }
+                }
+              Tensor<1, 2> d = X[1] - X[0];
+              d[0]           = minimum_image(d[0], period);
+              // Outward of side 0 is the normal, of side 1 its opposite.
+              const double right = (d[1] * normal[0] - d[0] * normal[1]) *
+                                   (s == 0 ? 1. : -1.);
+              faces[s].node[0] = right > 0. ? node[0] : node[1];
+              faces[s].node[1] = right > 0. ? node[1] : node[0];
+              faces[s].grain   = static_cast<unsigned int>(r[1 + s]);
+            }
+          facet_faces.push_back(faces);
+        }
+      failed_facet.assign(facet_id.size(), false);
+      n_failed = 0;
+      active   = false;
+    }
+
+    void
+    CrackFaceContact::reinit(const DofTables         &dofs,
+                             const ContactParameters &parameters,
+                             const VectorType        &mass)
+    {
+      AssertThrow(mass.has_ghost_elements() ||
+                    mass.get_partitioner()->n_ghost_indices() == 0,
+                  ExcMessage("CrackFaceContact::reinit: update the ghost "
+                             "values of the lumped mass first."));
+      prm                = parameters;
+      const unsigned int n = node_dof_x.size();
+      const auto        &partitioner = *dofs.partitioner;
+      local_x.assign(n, -1);
+      local_y.assign(n, -1);
+      owned.assign(n, false);
+      std::vector<double> m(n, 0.);
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          for (const bool y : {false, true})
+            {
+              const auto i = y ? node_dof_y[k] : node_dof_x[k];
+              if (partitioner.in_local_range(i) || partitioner.is_ghost_entry(i))
+                (y ? local_y : local_x)[k] = partitioner.global_to_local(i);
+            }
+          owned[k] = partitioner.in_local_range(node_dof_x[k]);
+          if (owned[k])
+            m[k] = mass.local_element(local_x[k]);
+        }
+      node_mass.resize(n);
+      Utilities::MPI::sum(m, comm, node_mass);
+      position.assign(n, Tensor<1, 2>());
+      velocity.assign(n, Tensor<1, 2>());
+      std::fill(failed_facet.begin(), failed_facet.end(), false);
+      n_failed = 0;
+      surfaces.clear();
+      active                 = false;
+      kernel_result          = ContactResult();
+      accumulated_work       = 0.;
+      accumulated_loss       = 0.;
+      accumulated_owned_loss = 0.;
+      unconverged_steps      = 0;
+    }
+
+    void
+    CrackFaceContact::rebuild()
+    {
+      // Faces of the failed facets, per grain.
+      std::map<unsigned int, std::vector<Face>> faces_of_grain;
+      std::set<std::pair<unsigned int, unsigned int>> grain_pairs;
+      for (unsigned int j = 0; j < facet_id.size(); ++j)
+        if (failed_facet[j])
+          {
+            const auto &f = facet_faces[j];
+            faces_of_grain[f[0].grain].push_back(f[0]);
+            faces_of_grain[f[1].grain].push_back(f[1]);
+            grain_pairs.insert({std::min(f[0].grain, f[1].grain),
+                                std::max(f[0].grain, f[1].grain)});
+          }
+
+      // Chains through shared nodes, in the direction of travel.
+      surfaces.clear();
+      surface_grain.clear();
+      std::map<unsigned int, std::vector<unsigned int>> surfaces_of_grain;
+      for (const auto &[grain, faces] : faces_of_grain)
+        {
+          std::map<unsigned int, unsigned int> starting_at; // node -> face
+          std::set<unsigned int>               ends;
+          for (unsigned int i = 0; i < faces.size(); ++i)
+            {
+              AssertThrow(starting_at.emplace(faces[i].node[0], i).second,
+                          ExcMessage("CrackFaceContact: grain " +
+                                     std::to_string(grain) +
+                                     " has two boundary faces starting at one "
+                                     "node (a pinched grain)."));
+              ends.insert(faces[i].node[1]);
+            }
+          std::vector<bool> used(faces.size(), false);
+          const auto        chain = [&](unsigned int i, const bool closed) {
+            ContactSurface s;
+            s.outward = ContactSurface::Outward::right;
+            s.closed  = closed;
+            s.nodes.push_back(faces[i].node[0]);
+            while (!used[i])
+              {
+                used[i] = true;
+                const unsigned int end = faces[i].node[1];
+                const auto         it  = starting_at.find(end);
+                if (it == starting_at.end() || (closed && used[it->second]))
+                  {
+                    if (!closed)
+                      s.nodes.push_back(end);
+                    break;
+                  }
+                s.nodes.push_back(end);
+                i = it->second;
+              }
+            surfaces_of_grain[grain].push_back(surfaces.size());
+            surfaces.push_back(s);
+            surface_grain.push_back(grain);
+          };
+          // Open chains start where no face ends; what is left are loops.
+          for (unsigned int i = 0; i < faces.size(); ++i)
+            if (!used[i] && ends.count(faces[i].node[0]) == 0)
+              chain(i, false);
+          for (unsigned int i = 0; i < faces.size(); ++i)
+            if (!used[i])
+              chain(i, true);
+        }
+      std::vector<ContactPair> pairs;
+      for (const auto &[a, b] : grain_pairs)
+        for (const unsigned int i : surfaces_of_grain[a])
+          for (const unsigned int j : surfaces_of_grain[b])
+            pairs.push_back({i, j});
+
+      active        = !pairs.empty();
+      kernel_result = ContactResult();
+      if (active)
+        kernel.reinit(prm, surfaces, pairs, period, kernel_result);
+
+      // Who sends which nodes per step: the owned ones, by every rank.
+      std::vector<unsigned int> mine;
+      for (const unsigned int k : kernel_result.node_ids)
+        if (owned[k])
+          mine.push_back(k);
+      const auto lists = Utilities::MPI::all_gather(comm, mine);
+      gather_nodes.clear();
+      gather_counts.clear();
+      gather_offsets.clear();
+      for (const auto &l : lists)
+        {
+          gather_offsets.push_back(4 * gather_nodes.size());
+          gather_counts.push_back(4 * l.size());
+          gather_nodes.insert(gather_nodes.end(), l.begin(), l.end());
+        }
+      send_buffer.assign(4 * mine.size(), 0.);
+      receive_buffer.assign(4 * gather_nodes.size(), 0.);
+    }
+
+    double
+    CrackFaceContact::correct(VectorType                       &u,
+                              VectorType                       &v,
+                              const VectorType                 &f,
+                              const double                      dt,
+                              const std::vector<std::uint64_t> &newly_failed)
+    {
+      // Facets failed since the last step, from every rank.
+      if (Utilities::MPI::sum(static_cast<unsigned int>(newly_failed.size()),
+                              comm) > 0)
+        {
+          const auto   all   = Utilities::MPI::all_gather(comm, newly_failed);
+          bool         grown = false;
+          for (const auto &list : all)
+            for (const std::uint64_t id : list)
+              {
+                const auto it =
+                  std::lower_bound(facet_id.begin(), facet_id.end(), id);
+                AssertThrow(it != facet_id.end() && *it == id,
+                            ExcMessage("CrackFaceContact: unknown facet id " +
+                                       std::to_string(id) + "."));
+                const auto j = it - facet_id.begin();
+                if (!failed_facet[j])
+                  {
+                    failed_facet[j] = true;
+                    ++n_failed;
+                    grown = true;
+                  }
+              }
+          if (grown)
+            rebuild();
+        }
+      if (!active)
+        return 0.;
+
+      // Current x, v of the surface nodes from their owners.
+      unsigned int p = 0;
+      for (const unsigned int k : kernel_result.node_ids)
+        if (owned[k])
+          {
+            send_buffer[p++] = node_reference[k][0] + u.local_element(local_x[k]);
+            send_buffer[p++] = node_reference[k][1] + u.local_element(local_y[k]);
+            send_buffer[p++] = v.local_element(local_x[k]);
+            send_buffer[p++] = v.local_element(local_y[k]);
+          }
+      const int ierr = MPI_Allgatherv(send_buffer.data(),
+                                      send_buffer.size(),
+                                      MPI_DOUBLE,
+                                      receive_buffer.data(),
+                                      gather_counts.data(),
+                                      gather_offsets.data(),
+                                      MPI_DOUBLE,
+                                      comm);
+      AssertThrowMPI(ierr);
+      for (unsigned int i = 0; i < gather_nodes.size(); ++i)
+        {
+          const unsigned int k = gather_nodes[i];
+          position[k][0]       = receive_buffer[4 * i];
+          position[k][1]       = receive_buffer[4 * i + 1];
+          velocity[k][0]       = receive_buffer[4 * i + 2];
+          velocity[k][1]       = receive_buffer[4 * i + 3];
+        }
+
+      kernel.correct({make_array_view(position),
+                      make_array_view(velocity),
+                      make_array_view(node_mass),
+                      dt},
+                     kernel_result);
+      if (!kernel_result.converged)
+        ++unconverged_steps;
+
+      // The same increments on every rank, on its owned and ghost entries;
+      // the energy terms as ContactInterfaces::correct().
+      const auto &ids = kernel_result.node_ids;
+      for (unsigned int l = 0; l < ids.size(); ++l)
+        {
+          const Tensor<1, 2> &dv = kernel_result.velocity_increment[l];
+          const Tensor<1, 2> &ds = kernel_result.position_increment[l];
+          if (dv.norm_square() == 0. && ds.norm_square() == 0.)
+            continue;
+          const unsigned int k = ids[l];
+          const double       m = node_mass[k];
+          accumulated_work += m * ((velocity[k] + dv) * dv);
+          accumulated_loss += 0.5 * m * dv.norm_square();
+          for (unsigned int c = 0; c < 2; ++c)
+            {
+              const int i = c == 0 ? local_x[k] : local_y[k];
+              if (i < 0)
+                continue;
+              if (owned[k])
+                accumulated_owned_loss +=
+                  f.local_element(i) * (0.5 * dt * dv[c] + ds[c]);
+              v.local_element(i) += dv[c];
+              u.local_element(i) += dt * dv[c] + ds[c];
+            }
+        }
+      return kernel_result.max_penetration;
+    }
+
+    double
+    CrackFaceContact::loss() const
+    {
+      return accumulated_loss + Utilities::MPI::sum(accumulated_owned_loss, comm);
+    }
+
+    std::string
+    CrackFaceContact::penetration_diagnostic() const
+    {
+      std::ostringstream s;
+      if (!active)
+        return "no failed grain boundary";
+      const unsigned int i = kernel_result.max_penetration_surface;
+      const unsigned int k =
+        surfaces[i].nodes[kernel_result.max_penetration_node];
+      s << "crack-face penetration " << kernel_result.max_penetration
+        << " m, face of grain " << surface_grain[i]
+        << ", node at reference x = " << 1e6 * node_reference[k][0]
+        << " um, y = " << 1e6 * node_reference[k][1] << " um, after "
+        << kernel_result.n_sweeps << " sweep(s)"
+        << (kernel_result.converged ? "" : ", not converged");
+      return s.str();
+    }
+  } // namespace Physics
+} // namespace GrainShear

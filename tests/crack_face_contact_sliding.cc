@@ -1,0 +1,367 @@
+// Crack faces (Physics::CrackFaceContact): two grains whose boundary has
+// failed slide past each other under compression by more than three facet
+// lengths. Bicrystal bar periodic in x: grain 0 = [0, 2] x [0, 1] um, grain
+// 1 = [0, 2] x [1, 2] um, each with its own vertices, 8 x 4 cells of
+// h = 0.25 um per grain (facets of h: 8 on the boundary y = 1 um, which
+// crosses x = 0/L), isotropic ceramic (E = 380 GPa, nu = 0.22,
+// rho = 3980), intrinsic cohesive law of negligible strength (T_max =
+// 10 MPa, K_IC = 0.01 MPa m^1/2: every facet fails within a few steps of
+// shear). The bottom face is held, the top face driven at (V_t, -V_n) =
+// (50, -2) m/s ramped over 2 ns, for 25 ns: the top grain slides by about
+// V_t (t - 1 ns) = 1.2 um = 4.8 facets over the bottom one, crossing the
+// periodic boundary, pressed on it by about 2 % strain (8 GPa).
+// Explicit central differences, Delta t = 0.5 x 2/sqrt(w_bulk^2 + w_coh^2).
+// References and checks:
+// (1) Impenetrability: the penetration of every boundary node of one grain
+//     below the current boundary polyline of the other (an independent
+//     geometric measure, not the kernel's), sampled every 10 steps, stays
+//     below the kernel's tolerance scale (Physics/Contact Penetration
+//     tolerance 1e-6 of the shortest segment: checked < 1e-4 h).
+// (2) Work: frictionless contact never does positive work (the kernel's
+//     design, doc/contact_kernel.md): the accumulated crack-contact work is
+//     <= 1e-9 of the drive work W_d at every sample, and the energy balance
+//     E_kin + E_bulk + psi_coh + D_coh + L_crack - W_crack - W_d, with W_d the
+//     energy the prescribed velocities put in (sum of 1/2 m (v_set^2 -
+//     v_free^2) over the driven DoFs), closes within 1 % of W_d.
+// (3) Sliding: mean x displacement of grain 1's boundary nodes minus that
+//     of grain 0's, over h, above 3.
+// (4) The same figures on 1 and 2 ranks (the grains are then on different
+//     ranks: every contact is across the partition).
+// (5) The check (1) can fail: with the failed points' forces removed but
+//     the correction skipped (the feature broken), the top grain sinks into
+//     the bottom one by the imposed compression, about V_n t (printed, and
+//     checked > 0.1 h, the Penetration stop). Crack face contact = false
+//     (the failed points keep the penalty on their original node pair):
+//     on this flat boundary the original pairs stay on one straight line
+//     however far they slide, so it holds too (printed; the case it cannot
+//     hold, a kinked boundary, is argued in doc/cohesive.md).
+// (6) Coulomb mu = 0.3 on the crack faces: the contact work is negative
+//     (friction dissipates), and the sliding is smaller.
+#include <deal.II/distributed/tria.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <grainshear/geometry/polycrystal.h>
+#include <grainshear/geometry/stack.h>
+#include <grainshear/materials/law_table.h>
+#include <grainshear/physics/bulk_force.h>
+#include <grainshear/physics/cohesive_force.h>
+#include <grainshear/physics/crack_face_contact.h>
+#include <grainshear/physics/lumped_mass.h>
+
+#include <algorithm>
+#include <map>
+
+#include "test_meshes.h"
+#include "tests.h"
+
+using namespace dealii;
+using namespace GrainShear;
+
+namespace
+{
+  constexpr double W = 2e-6, H = 1e-6, h = 0.25e-6;
+
+  void
+  make_bicrystal(parallel::distributed::Triangulation<2> &tria,
+                 std::vector<unsigned int>               &grain)
+  {
+    std::vector<Point<2>>    vertices;
+    std::vector<CellData<2>> cells;
+    GrainShearTests::add_block(vertices, cells, 0, W, 8, 0, H, 4, Geometry::Body::specimen);
+    GrainShearTests::add_block(vertices, cells, 0, W, 8, H, 2 * H, 4, Geometry::Body::specimen);
+    tria.create_triangulation(vertices, cells, SubCellData());
+    grain.assign(tria.n_cells(0), 0);
+    for (const auto &cell : tria.cell_iterators_on_level(0))
+      {
+        grain[cell->index()] = cell->center()[1] > H ? 1 : 0;
+        for (const unsigned int f : cell->face_indices())
+          if (cell->at_boundary(f))
+            {
+              const Point<2> c = cell->face(f)->center();
+              cell->face(f)->set_boundary_id(
+                c[0] < 1e-12         ? Geometry::BoundaryId::left :
+                c[0] > W - 1e-12     ? Geometry::BoundaryId::right :
+                c[1] < 1e-12         ? Geometry::BoundaryId::bottom :
+                c[1] > 2 * H - 1e-12 ? Geometry::BoundaryId::top :
+                                       Geometry::grain_boundary_id);
+            }
+      }
+    std::vector<GridTools::PeriodicFacePair<Triangulation<2>::cell_iterator>> periodic;
+    GridTools::collect_periodic_faces(
+      tria, Geometry::BoundaryId::left, Geometry::BoundaryId::right, 0, periodic);
+    tria.add_periodicity(periodic);
+  }
+
+  enum class Variant
+  {
+    contact,   ///< Crack face contact = true
+    broken,    ///< failed points free, correction skipped
+    pair_only, ///< Crack face contact = false: the original pair's penalty
+  };
+
+  struct Figures
+  {
+    double penetration = 0, sliding = 0, work = 0, loss = 0, drive = 0,
+           balance = 0, largest_work = -1e300;
+    unsigned int failed = 0, steps = 0;
+  };
+
+  Figures
+  run(const Variant variant, const double mu)
+  {
+    const MPI_Comm                          comm = MPI_COMM_WORLD;
+    parallel::distributed::Triangulation<2> tria(comm);
+    std::vector<unsigned int>               grain;
+    make_bicrystal(tria, grain);
+    Physics::DofTables dofs(tria, 2);
+    dofs.reinit([&](const DoFHandler<2>::cell_iterator &a,
+                    const DoFHandler<2>::cell_iterator &b) {
+      return grain[a->index()] == grain[b->index()];
+    });
+    Physics::CohesiveForce cohesive;
+    dofs.add_ghost_indices(cohesive.collect(dofs, grain));
+    Materials::CohesiveTriangular::Parameters law;
+    law.initial_stiffness    = 1e18; // 1e3 GPa/um
+    law.friction_coefficient = mu;
+    Materials::FacetStrengthSampler::Parameters strength;
+    strength.distribution       = Materials::FacetStrengthSampler::Distribution::fixed;
+    strength.max_traction       = 1e7;
+    strength.fracture_toughness = 1e4;
+    cohesive.reinit(dofs, law, strength);
+    const bool with_crack = variant != Variant::pair_only;
+    cohesive.set_failed_points_free(with_crack);
+    Physics::CrackFaceContact crack;
+    crack.collect(cohesive, W, comm);
+
+    Materials::SteelParameters   steel;
+    Materials::CeramicParameters ceramic;
+    ceramic.model = "isotropic";
+    const Materials::LawTable laws(steel, ceramic);
+    const unsigned int        n = dofs.active_cells.size();
+    std::vector<unsigned int> law_of_cell(n, laws.law_index(true, 0));
+    std::vector<double>       density(n, laws.law(law_of_cell[0]).density());
+    Physics::BulkForce        bulk;
+    bulk.reinit(dofs, laws, law_of_cell);
+    Physics::VectorType mass, u, v, f;
+    Physics::assemble_lumped_mass(dofs, density, mass);
+    mass.update_ghost_values();
+    for (auto *x : {&u, &v, &f})
+      dofs.initialize_vector(*x);
+    Physics::ContactParameters contact;
+    contact.friction_coefficient = mu;
+    crack.reinit(dofs, contact, mass);
+
+    const double c1      = laws.law(law_of_cell[0]).max_wave_speed();
+    const double omega_b = 2 * c1 / h;
+    const double omega_c2 =
+      cohesive.stiffness_limit(mass, h, ceramic.youngs_modulus_GPa * 1e9).omega_squared;
+    const double dt = 0.5 * 2 / std::sqrt(omega_b * omega_b + omega_c2);
+
+    // Per owned DoF: component, driven face (-1 bottom, +1 top, 0 none),
+    // and the owned boundary nodes of each grain (reference x, local x/y).
+    const unsigned int n_owned = u.locally_owned_size();
+    std::vector<int>   component(n_owned, -1), face(n_owned, 0);
+    struct BoundaryNode
+    {
+      unsigned int grain;
+      double       X;
+      unsigned int ix, iy;
+    };
+    std::map<std::pair<unsigned int, unsigned int>, BoundaryNode> boundary;
+    for (unsigned int k = 0; k < n; ++k)
+      for (unsigned int a = 0; a < 4; ++a)
+        {
+          const Point<2>     X  = dofs.active_cells[k]->vertex(a);
+          const unsigned int ix = dofs.index(k, a, 0), iy = dofs.index(k, a, 1);
+          if (ix >= n_owned)
+            continue;
+          component[ix] = 0;
+          component[iy] = 1;
+          const int side = X[1] < 1e-12 ? -1 : (X[1] > 2 * H - 1e-12 ? 1 : 0);
+          face[ix] = face[iy] = side;
+          const unsigned int g = grain[Geometry::coarse_cell_index(dofs.active_cells[k])];
+          if (std::abs(X[1] - H) < 1e-12)
+            boundary[{g, ix}] = {g, X[0] >= W - 1e-12 ? 0. : X[0], ix, iy};
+        }
+
+    const double V_t = 50, V_n = 2, t_ramp = 2e-9, t_end = 25e-9;
+    const auto   drive = [&](const double t, double &injected) {
+      const double r = std::min(t / t_ramp, 1.);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        if (face[i] != 0 && mass.local_element(i) > 0)
+          {
+            const double set =
+              face[i] < 0 ? 0. : r * (component[i] == 0 ? V_t : -V_n);
+            const double free = v.local_element(i);
+            injected += 0.5 * mass.local_element(i) * (set * set - free * free);
+            v.local_element(i) = set;
+          }
+    };
+    double stored = 0;
+    Physics::CohesiveForce::Sums sums;
+    const auto forces = [&]() {
+      u.update_ghost_values();
+      std::fill(f.begin(),
+                f.begin() + f.locally_owned_size() +
+                  f.get_partitioner()->n_ghost_indices(),
+                0.);
+      stored = bulk.add_internal_forces(u, f, dt).stored_energy;
+      sums   = cohesive.add_forces(u, f);
+      f.compress(VectorOperation::add);
+      bulk.commit_state();
+      cohesive.commit_state();
+    };
+    const auto kick = [&]() {
+      for (unsigned int i = 0; i < n_owned; ++i)
+        if (mass.local_element(i) > 0)
+          v.local_element(i) += 0.5 * dt * f.local_element(i) / mass.local_element(i);
+    };
+
+    // Penetration of each grain's boundary nodes below the other's
+    // polyline (periodic in x; the boundary stays a graph y(x) here).
+    const auto penetration = [&]() {
+      std::vector<double> mine;
+      for (const auto &[key, b] : boundary)
+        mine.insert(mine.end(),
+                    {double(b.grain), b.X, b.X + u.local_element(b.ix),
+                     H + u.local_element(b.iy)});
+      std::vector<std::vector<std::pair<double, double>>> line(2);
+      for (const auto &part : Utilities::MPI::all_gather(comm, mine))
+        for (unsigned int i = 0; i < part.size(); i += 4)
+          line[int(part[i])].emplace_back(part[i + 2], part[i + 3]);
+      // Sort each grain's nodes by their current x (wrapped to [0, W)).
+      for (auto &l : line)
+        {
+          for (auto &p : l)
+            p.first -= W * std::floor(p.first / W);
+          std::sort(l.begin(), l.end());
+        }
+      const auto height = [&](const std::vector<std::pair<double, double>> &l,
+                              const double x) {
+        for (unsigned int i = 0; i < l.size(); ++i)
+          {
+            auto a = l[i], b = l[(i + 1) % l.size()];
+            if (i + 1 == l.size())
+              b.first += W;
+            double xx = x;
+            if (xx < l[0].first)
+              xx += W;
+            if (xx >= a.first && xx <= b.first)
+              return a.second + (b.second - a.second) * (xx - a.first) /
+                                  (b.first - a.first);
+          }
+        return l[0].second;
+      };
+      double worst = 0;
+      for (const auto &p : line[1])
+        worst = std::max(worst, height(line[0], p.first) - p.second);
+      for (const auto &p : line[0])
+        worst = std::max(worst, p.second - height(line[1], p.first));
+      return worst;
+    };
+    const auto sliding = [&]() {
+      double local[4] = {0, 0, 0, 0};
+      for (const auto &[key, b] : boundary)
+        {
+          local[b.grain] += u.local_element(b.ix);
+          local[2 + b.grain] += 1;
+        }
+      double global[4];
+      Utilities::MPI::sum(ArrayView<const double>(local, 4), comm, ArrayView<double>(global, 4));
+      return global[1] / global[3] - global[0] / global[2];
+    };
+
+    Figures      out;
+    double       injected = 0, t = 0;
+    std::vector<std::uint64_t> failures;
+    forces();
+    for (; t < t_end - 0.5 * dt; ++out.steps)
+      {
+        kick();
+        drive(t + 0.5 * dt, injected);
+        for (unsigned int i = 0; i < n_owned; ++i)
+          u.local_element(i) += dt * v.local_element(i);
+        if (variant == Variant::contact)
+          {
+            u.update_ghost_values();
+            v.update_ghost_values();
+            failures.clear();
+            cohesive.append_new_failures(failures);
+            crack.correct(u, v, f, dt, failures);
+          }
+        forces();
+        kick();
+        drive(t + dt, injected);
+        t += dt;
+        if (out.steps % 10 == 0)
+          {
+            out.penetration  = std::max(out.penetration, penetration());
+            const double wd  = Utilities::MPI::sum(injected, comm);
+            out.largest_work = std::max(out.largest_work, crack.work() / wd);
+          }
+      }
+    double kinetic = 0;
+    for (unsigned int i = 0; i < n_owned; ++i)
+      kinetic += 0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
+    const double local[5] = {kinetic, stored, sums.stored_energy,
+                             sums.dissipated_energy + sums.friction_work, injected};
+    double       global[5];
+    Utilities::MPI::sum(ArrayView<const double>(local, 5), comm, ArrayView<double>(global, 5));
+    out.penetration = std::max(out.penetration, penetration());
+    out.sliding     = sliding();
+    out.work        = crack.work();
+    out.loss        = crack.loss();
+    out.drive       = global[4];
+    out.balance = global[0] + global[1] + global[2] + global[3] + out.loss -
+                  out.work - out.drive;
+    out.failed = Utilities::MPI::sum(sums.n_failed, comm);
+    return out;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  GrainShearTests::initlog(4);
+  const auto r = [](const double x, const int digits = 3) {
+    std::ostringstream s;
+    s << std::setprecision(digits) << (std::abs(x) < 1e-30 ? 0. : x);
+    return s.str();
+  };
+
+  const Figures a = run(Variant::contact, 0.);
+  deallog << "contact, mu = 0: failed facets " << a.failed << " of 8; sliding / h "
+          << r(a.sliding) << " (> 3: " << (a.sliding > 3 * h) << ")" << std::endl;
+  deallog << "contact, mu = 0: largest penetration / h below 1e-4: "
+          << (a.penetration < 1e-4 * h) << std::endl;
+  deallog << "contact, mu = 0: crack contact work / W_d never above 1e-9: "
+          << (a.largest_work <= 1e-9) << "; loss / W_d " << r(a.loss / a.drive, 2)
+          << "; energy balance / W_d within 1 %: "
+          << (std::abs(a.balance) < 0.01 * a.drive) << std::endl;
+  std::cout << "contact: penetration/h " << a.penetration / h << " sliding/h "
+            << a.sliding / h << " work/Wd " << a.work / a.drive << " largest "
+            << a.largest_work << " loss/Wd " << a.loss / a.drive << " balance/Wd "
+            << a.balance / a.drive << " Wd " << a.drive << " steps " << a.steps
+            << std::endl;
+
+  const Figures b = run(Variant::broken, 0.);
+  deallog << "no correction (failed points free): penetration / h "
+          << r(b.penetration / h) << " (> 0.1: " << (b.penetration > 0.1 * h)
+          << ")" << std::endl;
+
+  const Figures c = run(Variant::pair_only, 0.);
+  deallog << "Crack face contact = false, flat boundary: penetration / h "
+          << r(c.penetration / h, 2) << ", sliding / h " << r(c.sliding) << std::endl;
+
+  const Figures d = run(Variant::contact, 0.3);
+  deallog << "contact, mu = 0.3: crack contact work / W_d " << r(d.work / d.drive)
+          << " (< 0: " << (d.work < 0) << "), sliding / h " << r(d.sliding)
+          << " (below the frictionless one: " << (d.sliding < a.sliding)
+          << "); penetration / h below 1e-4: " << (d.penetration < 1e-4 * h)
+          << "; energy balance / W_d within 1 %: "
+          << (std::abs(d.balance) < 0.01 * d.drive) << std::endl;
+  std::cout << "mu 0.3: penetration/h " << d.penetration / h << " balance/Wd "
+            << d.balance / d.drive << " loss/Wd " << d.loss / d.drive << std::endl;
+  deallog << "OK" << std::endl;
+}
