@@ -4,6 +4,7 @@
 #include <grainshear/geometry/grain_boundaries.h>
 #include <grainshear/geometry/stack.h>
 #include <grainshear/output/progress.h>
+#include <grainshear/output/run_summary.h>
 #include <grainshear/physics/lumped_mass.h>
 #include <grainshear/solver/time_loop.h>
 
@@ -115,6 +116,7 @@ namespace GrainShear
           crack.reinit(dofs, crack_parameters, mass);
         }
       dofs.initialize_vector(inverse_mass);
+      velocity_before_kick.assign(inverse_mass.locally_owned_size(), 0.);
       for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
         inverse_mass.local_element(i) =
           mass.local_element(i) > 0 ? 1. / mass.local_element(i) : 0.;
@@ -266,11 +268,16 @@ namespace GrainShear
       plastic_work  = 0;
       compute_internal_forces(0.);
       boundary_power = 0;
+      half_kick_energy = 0.;
+      for (unsigned int i = 0; i < f.locally_owned_size(); ++i)
+        half_kick_energy += 0.125 * stable_step.dt * stable_step.dt *
+                            f.local_element(i) * f.local_element(i) *
+                            inverse_mass.local_element(i);
       history_rows.clear();
       initial_energy                 = 0;
       const Output::HistoryRow first = measure();
-      initial_energy = first.kinetic_energy + first.stored_energy +
-                       first.cohesive_stored_energy;
+      initial_energy = first.kinetic_energy - first.half_kick_energy +
+                       first.stored_energy + first.cohesive_stored_energy;
 
       for (const auto &line : mesh_report)
         pcout << line << "\n";
@@ -618,14 +625,31 @@ namespace GrainShear
         }
       {
         TimerOutput::Scope scope(timer, "Solver - update");
+        double *const v0 = velocity_before_kick.data();
         for (unsigned int i = 0; i < n; ++i)
-          vv[i] = (vv[i] + half * mi[i] * (ff[i] + cv[i])) /
-                  (1. + half * mi[i] * c[i]);
+          {
+            v0[i] = vv[i];
+            vv[i] = (vv[i] + half * mi[i] * (ff[i] + cv[i])) /
+                    (1. + half * mi[i] * c[i]);
+          }
         if (with_ties)
           ties.tie_velocities(v,
                               nullptr,
                               dt,
                               Physics::GrainBoundaryTies::Stage::after_correction);
+        // The kick as the tied groups get it (their internal forces cancel).
+        half_kick_energy = 0.;
+        for (unsigned int i = 0; i < n; ++i)
+          if (mi[i] > 0.)
+            half_kick_energy += 0.5 * (vv[i] - v0[i]) * (vv[i] - v0[i]) / mi[i];
+      }
+      if (with_contact)
+        {
+          TimerOutput::Scope scope(timer, "Contact - search and correction");
+          contact.project_velocities(u, v, dt);
+        }
+      {
+        TimerOutput::Scope scope(timer, "Solver - update");
         // Power of the boundary tractions t = −C (v − v∞), trapezoidal in time.
         double power = 0;
         for (const unsigned int i : damped_dofs)
@@ -663,6 +687,7 @@ namespace GrainShear
         coh_softening,
         coh_failed,
         coh_n_failed,
+        half_kick,
         n_sums
       };
       double local[n_sums] = {};
@@ -676,7 +701,8 @@ namespace GrainShear
           local[kinetic] +=
             0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
         }
-      local[stored]   = stored_energy;
+      local[stored]    = stored_energy;
+      local[half_kick] = half_kick_energy;
       local[boundary] = boundary_work;
       local[plastic]  = plastic_work;
       local[heat_content] =
@@ -765,8 +791,10 @@ namespace GrainShear
           row.crack_contact_work = crack.work();
           row.crack_contact_loss = crack.loss();
         }
+      row.half_kick_energy = global[half_kick];
       row.energy_balance_error =
-        row.kinetic_energy + row.stored_energy + row.cohesive_stored_energy +
+        row.kinetic_energy - row.half_kick_energy + row.stored_energy +
+        row.cohesive_stored_energy +
         row.plastic_work + row.cohesive_dissipated_energy +
         row.grain_boundary_friction_work + row.contact_loss +
         row.crack_contact_loss - initial_energy - row.boundary_work -
@@ -943,33 +971,42 @@ namespace GrainShear
       pcout << "Running to t = " << 1e6 * end_time << " us (about "
             << static_cast<unsigned long>(std::ceil(end_time / stable_step.dt))
             << " steps)" << std::endl;
-      while (true)
+      // A run that stops unstable leaves its summary too, saying why.
+      try
         {
-          if (current_time >= next_history - eps)
+          while (true)
             {
-              TimerOutput::Scope scope(timer, "Output - histories");
-              history_rows.push_back(measure());
-              history.write(history_rows.back());
-              next_history += history_dt;
-              check_stability(true);
+              if (current_time >= next_history - eps)
+                {
+                  TimerOutput::Scope scope(timer, "Output - histories");
+                  history_rows.push_back(measure());
+                  history.write(history_rows.back());
+                  next_history += history_dt;
+                  check_stability(true);
+                }
+              if (current_time >= next_field - eps)
+                {
+                  write_fields();
+                  last_field = current_time;
+                  // Field interval 0: the initial and the final state only.
+                  next_field = field_dt > 0 ? next_field + field_dt :
+                                              std::numeric_limits<double>::max();
+                }
+              if (current_time >= end_time - eps || step >= max_steps)
+                break;
+              advance();
+              progress.update(current_time, step);
+              if (step_interval > 0 && step % step_interval == 0)
+                {
+                  check_stability(false);
+                  update_time_step();
+                }
             }
-          if (current_time >= next_field - eps)
-            {
-              write_fields();
-              last_field = current_time;
-              // Field interval 0: the initial and the final state only.
-              next_field = field_dt > 0 ? next_field + field_dt :
-                                          std::numeric_limits<double>::max();
-            }
-          if (current_time >= end_time - eps || step >= max_steps)
-            break;
-          advance();
-          progress.update(current_time, step);
-          if (step_interval > 0 && step % step_interval == 0)
-            {
-              check_stability(false);
-              update_time_step();
-            }
+        }
+      catch (const SimulationUnstable &stop)
+        {
+          write_summary(stop.what());
+          throw;
         }
       if (last_field != current_time)
         write_fields();
@@ -978,9 +1015,27 @@ namespace GrainShear
           history_rows.push_back(measure());
           history.write(history_rows.back());
         }
+      write_summary("");
       pcout << "Done: t = " << 1e6 * current_time << " us after " << step
             << " steps in " << std::setprecision(3) << progress.elapsed()
             << " s wall" << std::endl;
+    }
+
+    void
+    TimeLoop::write_summary(const std::string &stop_reason) const
+    {
+      if (run_parameters.output.summary_file.empty() || history_rows.empty() ||
+          Utilities::MPI::this_mpi_process(comm) != 0)
+        return;
+      const std::string name = run_parameters.output.directory + "/" +
+                               run_parameters.output.summary_file;
+      std::ofstream     summary(name);
+      Output::write_run_summary(summary,
+                                history_rows,
+                                {initial_time_step, stable_step.dt, stop_reason});
+      AssertThrow(summary.good(),
+                  ExcMessage("Could not write the run summary " + name +
+                             " (Output/Summary file)."));
     }
   } // namespace Solver
 } // namespace GrainShear

@@ -213,6 +213,10 @@ namespace GrainShear
       update_time_step();
       void
       write_fields();
+      /// The run summary (Output/Summary file) from the history rows, on
+      /// rank 0; @p stop_reason empty for a run that reached its end.
+      void
+      write_summary(const std::string &stop_reason) const;
       std::vector<Output::CellField>
       cell_fields() const;
 
@@ -276,6 +280,10 @@ namespace GrainShear
       double         plastic_work  = 0; ///< local, accumulated ∫ Ẇ^p dV dt
       double         boundary_work = 0; ///< local, accumulated
       double         boundary_power = 0; ///< local, at the current step
+      /// Local ½ Σ m |½Δt f/m|² of the step's second half kick: what the
+      /// full-step kinetic energy holds beyond the leapfrog's conserved one.
+      double         half_kick_energy = 0;
+      std::vector<double> velocity_before_kick; ///< owned v before that kick
       double         initial_energy = 0; ///< global
       std::vector<Output::HistoryRow>      history_rows;
       std::unique_ptr<Output::FieldWriter> field_writer;
