@@ -53,13 +53,18 @@
 //     faces that meet past a kink have no pair: the penetration exceeds
 //     the Penetration stop 0.1 h and 3 x the penalty's compliance of the
 //     flat case (measured 0.139 h): the failure this class removes.
-// Printed, not checked: the energy balance error E_kin + E_bulk + psi_coh +
-// D_coh + L_crack - W_crack - W_d over W_d. With the contact it is +2 % of
-// W_d (mu = 0) and grows like the stored energy: it is kinetic energy on the
-// boundary nodes, whose full-step velocities carry the half kick 1/2 dt f/m
-// of the compressive force (about 80 m/s normal to the boundary here) that
-// the next correction removes; the same run with the pair penalty closes to
-// 2e-9.
+// (8) Energy: E_kin - E_half-kick + E_bulk + psi_coh + D_coh + L_crack -
+//     W_crack - W_d, E_half-kick = sum 1/8 dt^2 f^2/m of the last half kick
+//     (as the time loop counts it, doc/contact_kernel.md), within 1e-5 W_d
+//     in every variant (measured <= 3e-6). Without that term the contact
+//     runs show +2 % of W_d: the half kick 1/2 dt f/m (about 80 m/s here)
+//     that the nodes pressed into contact carry at the full step.
+// (9) With the end-of-step velocity projection (Physics/Contact/Velocity
+//     projection, the time loop's default), printed with the checks that
+//     hold: penetration, sliding, balance within 1e-4 W_d. Measured, to
+//     know: on the zigzag its frictionless work is positive (largest
+//     +3.4e-4 W_d, where the correction alone stays <= 5e-9), and the
+//     Coulomb dissipation of (6) is 0.922 of the reference (0.992 without).
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/grid_tools.h>
 
@@ -138,7 +143,10 @@ namespace
   };
 
   Figures
-  run(const Variant variant, const double mu, const double zigzag = 0)
+  run(const Variant variant,
+      const double  mu,
+      const double  zigzag     = 0,
+      const bool    projection = false)
   {
     const MPI_Comm                          comm = MPI_COMM_WORLD;
     parallel::distributed::Triangulation<2> tria(comm);
@@ -180,6 +188,7 @@ namespace
       dofs.initialize_vector(*x);
     Physics::ContactParameters contact;
     contact.friction_coefficient = mu;
+    contact.velocity_projection  = projection;
     crack.reinit(dofs, contact, mass);
 
     const double c1      = laws.law(law_of_cell[0]).max_wave_speed();
@@ -335,6 +344,8 @@ namespace
         injected -= force_work();
         kick();
         drive(t + dt);
+        if (variant == Variant::contact)
+          crack.project_velocities(u, v, dt);
         t += dt;
         // Penetration of crack faces: once every facet has failed (the
         // intact springs overlap by sigma/k_n before).
@@ -350,12 +361,18 @@ namespace
             const double wd =
               Utilities::MPI::sum(injected + kinetic_driven, comm);
             out.largest_work = std::max(out.largest_work, crack.work() / wd);
+
           }
       }
+    // Kinetic energy less the last half kick's, as the time loop counts it
+    // (the energy velocity Verlet conserves; doc/contact_kernel.md).
     double kinetic = 0;
     for (unsigned int i = 0; i < n_owned; ++i)
       {
         kinetic += 0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
+        if (face[i] == 0 && mass.local_element(i) > 0)
+          kinetic -= 0.125 * dt * dt * f.local_element(i) * f.local_element(i) /
+                     mass.local_element(i);
         if (face[i] != 0)
           injected += 0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
       }
@@ -396,8 +413,8 @@ main(int argc, char **argv)
           << "; crack contact work never above 1e-8 W_d: " << (a.largest_work <= 1e-8)
           << ", at the end / W_d above -1e-6: " << (a.work > -1e-6 * a.drive)
           << std::endl;
-  deallog << "contact, mu = 0: energy balance error / W_d " << r(a.balance / a.drive, 2)
-          << std::endl;
+  deallog << "contact, mu = 0: energy balance error / W_d within 1e-5: "
+          << (std::abs(a.balance) < 1e-5 * a.drive) << std::endl;
   std::cout << "contact: penetration/h " << a.penetration / h << " sliding/h "
             << a.sliding / h << " work/Wd " << a.work / a.drive << " loss/Wd "
             << a.loss / a.drive << " balance/Wd " << a.balance / a.drive << " Wd "
@@ -408,12 +425,14 @@ main(int argc, char **argv)
   deallog << "no correction (failed points free): penetration / h "
           << r(b.penetration / h) << ", V_n (t - t_ramp/2) / h " << r(sunk / h)
           << ", above the Penetration stop 0.1: " << (b.penetration > 0.1 * h)
-          << "; energy balance error / W_d " << r(b.balance / b.drive, 2) << std::endl;
+          << "; energy balance error / W_d within 1e-5: "
+          << (std::abs(b.balance) < 1e-5 * b.drive) << std::endl;
 
   const Figures c = run(Variant::pair_only, 0.);
   deallog << "Crack face contact = false: penetration / h " << r(c.penetration / h, 2)
           << " (sigma/k_n of the pair penalty), sliding / h " << r(c.sliding / h)
-          << "; energy balance error / W_d " << r(c.balance / c.drive, 2) << std::endl;
+          << "; energy balance error / W_d within 1e-5: "
+          << (std::abs(c.balance) < 1e-5 * c.drive) << std::endl;
 
   // Coulomb dissipation, quasi-static uniaxial strain: sigma_n = M V_n
   // (t - t_ramp/2)/(2H) (M = 433.8 GPa), slip rate V_t: mu W V_t int
@@ -428,11 +447,13 @@ main(int argc, char **argv)
           << " (< 0: " << (d.work < 0) << "), sliding / h " << r(d.sliding / h)
           << " (below the frictionless one: " << (d.sliding < a.sliding)
           << "); penetration / h below 1e-4: " << (d.penetration < 1e-4 * h)
-          << "; energy balance error / W_d " << r(d.balance / d.drive, 2) << std::endl;
+          << "; energy balance error / W_d within 1e-5: "
+          << (std::abs(d.balance) < 1e-5 * d.drive) << std::endl;
   std::cout << "mu 0.3: penetration/h " << d.penetration / h << " balance/Wd "
             << d.balance / d.drive << " loss/Wd " << d.loss / d.drive << std::endl;
   const double  zigzag = 0.02e-6;
   const Figures e      = run(Variant::contact, 0., zigzag);
+
   const Figures g      = run(Variant::pair_only, 0., zigzag);
   deallog << "zigzag, contact: sliding / h " << r(e.sliding / h) << " (> 3: "
           << (e.sliding > 3 * h) << "); largest penetration / h below 1e-4: "
@@ -448,5 +469,21 @@ main(int argc, char **argv)
             << e.sliding / h << " work/Wd " << e.work / e.drive << " balance/Wd "
             << e.balance / e.drive << "; pair penalty: penetration/h "
             << g.penetration / h << " sliding/h " << g.sliding / h << " largest work/Wd " << e.largest_work << std::endl;
+  // The same with the end-of-step velocity projection (Physics/Contact/
+  // Velocity projection, the time loop's default) after the final kick.
+  const Figures pa = run(Variant::contact, 0., 0., true);
+  const Figures pd = run(Variant::contact, 0.3, 0., true);
+  const Figures pe = run(Variant::contact, 0., zigzag, true);
+  for (const auto &[name, x] : {std::make_pair("flat, mu = 0", pa),
+                                std::make_pair("flat, mu = 0.3", pd),
+                                std::make_pair("zigzag, mu = 0", pe)})
+    deallog << "projection, " << name << ": sliding / h " << r(x.sliding / h)
+            << ", penetration / h below 1e-4: " << (x.penetration < 1e-4 * h)
+            << "; crack contact work / W_d largest " << r(x.largest_work, 2)
+            << ", at the end " << r(x.work / x.drive, 2) << "; loss / W_d "
+            << r(x.loss / x.drive, 2) << "; energy balance error / W_d within 1e-4: "
+            << (std::abs(x.balance) < 1e-4 * x.drive) << std::endl;
+  deallog << "projection, flat, mu = 0.3: -crack contact work / (mu W V_t int sigma_n dt) "
+          << r(-pd.work / dissipation) << std::endl;
   deallog << "OK" << std::endl;
 }

@@ -312,34 +312,7 @@ namespace GrainShear
       if (!active)
         return 0.;
 
-      // Current x, v of the surface nodes from their owners.
-      unsigned int p = 0;
-      for (const unsigned int k : kernel_result.node_ids)
-        if (owned[k])
-          {
-            send_buffer[p++] = node_reference[k][0] + u.local_element(local_x[k]);
-            send_buffer[p++] = node_reference[k][1] + u.local_element(local_y[k]);
-            send_buffer[p++] = v.local_element(local_x[k]);
-            send_buffer[p++] = v.local_element(local_y[k]);
-          }
-      const int ierr = MPI_Allgatherv(send_buffer.data(),
-                                      send_buffer.size(),
-                                      MPI_DOUBLE,
-                                      receive_buffer.data(),
-                                      gather_counts.data(),
-                                      gather_offsets.data(),
-                                      MPI_DOUBLE,
-                                      comm);
-      AssertThrowMPI(ierr);
-      for (unsigned int i = 0; i < gather_nodes.size(); ++i)
-        {
-          const unsigned int k = gather_nodes[i];
-          position[k][0]       = receive_buffer[4 * i];
-          position[k][1]       = receive_buffer[4 * i + 1];
-          velocity[k][0]       = receive_buffer[4 * i + 2];
-          velocity[k][1]       = receive_buffer[4 * i + 3];
-        }
-
+      gather(u, v);
       kernel.correct({make_array_view(position),
                       make_array_view(velocity),
                       make_array_view(node_mass),
@@ -374,6 +347,72 @@ namespace GrainShear
             }
         }
       return kernel_result.max_penetration;
+    }
+
+    void
+    CrackFaceContact::gather(const VectorType &u, const VectorType &v)
+    {
+      // The owned surface nodes' x and v, from every rank to every rank.
+      unsigned int p = 0;
+      for (const unsigned int k : kernel_result.node_ids)
+        if (owned[k])
+          {
+            send_buffer[p++] = node_reference[k][0] + u.local_element(local_x[k]);
+            send_buffer[p++] = node_reference[k][1] + u.local_element(local_y[k]);
+            send_buffer[p++] = v.local_element(local_x[k]);
+            send_buffer[p++] = v.local_element(local_y[k]);
+          }
+      const int ierr = MPI_Allgatherv(send_buffer.data(),
+                                      send_buffer.size(),
+                                      MPI_DOUBLE,
+                                      receive_buffer.data(),
+                                      gather_counts.data(),
+                                      gather_offsets.data(),
+                                      MPI_DOUBLE,
+                                      comm);
+      AssertThrowMPI(ierr);
+      for (unsigned int i = 0; i < gather_nodes.size(); ++i)
+        {
+          const unsigned int k = gather_nodes[i];
+          position[k][0]       = receive_buffer[4 * i];
+          position[k][1]       = receive_buffer[4 * i + 1];
+          velocity[k][0]       = receive_buffer[4 * i + 2];
+          velocity[k][1]       = receive_buffer[4 * i + 3];
+        }
+    }
+
+    void
+    CrackFaceContact::project_velocities(const VectorType &u,
+                                         VectorType       &v,
+                                         const double      dt)
+    {
+      if (!active || !prm.velocity_projection)
+        return;
+      gather(u, v);
+      kernel.project_velocities({make_array_view(position),
+                                 make_array_view(velocity),
+                                 make_array_view(node_mass),
+                                 dt},
+                                kernel_result);
+      // As ContactInterfaces::project_velocities(): work m Δv · v', loss
+      // ½ m |Δv|², on every local entry.
+      const auto &ids = kernel_result.node_ids;
+      for (unsigned int l = 0; l < ids.size(); ++l)
+        {
+          const Tensor<1, 2> &dv = kernel_result.velocity_increment[l];
+          if (dv.norm_square() == 0.)
+            continue;
+          const unsigned int k = ids[l];
+          const double       m = node_mass[k];
+          accumulated_work += m * ((velocity[k] + dv) * dv);
+          accumulated_loss += 0.5 * m * dv.norm_square();
+          for (unsigned int c = 0; c < 2; ++c)
+            {
+              const int i = c == 0 ? local_x[k] : local_y[k];
+              if (i >= 0)
+                v.local_element(i) += dv[c];
+            }
+        }
     }
 
     double

@@ -648,6 +648,11 @@ namespace GrainShear
           TimerOutput::Scope scope(timer, "Contact - search and correction");
           contact.project_velocities(u, v, dt);
         }
+      if (with_crack)
+        {
+          TimerOutput::Scope scope(timer, "Grain boundaries - crack-face contact");
+          crack.project_velocities(u, v, dt);
+        }
       {
         TimerOutput::Scope scope(timer, "Solver - update");
         // Power of the boundary tractions t = −C (v − v∞), trapezoidal in time.

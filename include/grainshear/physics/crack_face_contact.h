@@ -53,7 +53,8 @@ namespace GrainShear
      *
      * <h3>Energy</h3>
      * As ContactInterfaces: work() = Σ m Δv · (v + Δv), loss() = Σ ½ m |Δv|²
-     * + ½ Δt f^n · Δv + f^n · Δs; ΔE = work − loss.
+     * + ½ Δt f^n · Δv + f^n · Δs over the corrections and the end-of-step
+     * projections (project_velocities()); ΔE = work − loss.
      */
     class CrackFaceContact
     {
@@ -93,6 +94,17 @@ namespace GrainShear
               const VectorType                 &f,
               const double                      dt,
               const std::vector<std::uint64_t> &newly_failed);
+
+      /**
+       * End-of-step velocity projection (ContactKernel::project_velocities,
+       * as ContactInterfaces::project_velocities(); collective), after the
+       * second half kick: @p u is u^(n+1), the owned entries of @p v are
+       * v^(n+1); the contacts of the step lose their approaching normal
+       * velocity on every local entry of @p v. Nothing with Physics/Contact/
+       * Velocity projection = false.
+       */
+      void
+      project_velocities(const VectorType &u, VectorType &v, const double dt);
 
       /// Work of the impulses since reinit() (J/m), the same on all ranks.
       double
@@ -160,6 +172,11 @@ namespace GrainShear
       /// Rebuild chains, pairs, kernel and owner lists from failed_facet.
       void
       rebuild();
+
+      /// Current x = X + u and v of the surface nodes into position,
+      /// velocity, from their owners (MPI_Allgatherv).
+      void
+      gather(const VectorType &u, const VectorType &v);
 
       MPI_Comm          comm   = MPI_COMM_SELF;
       double            period = 0.;
