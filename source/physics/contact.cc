@@ -167,6 +167,20 @@ namespace GrainShear
           result.node_ids.insert(result.node_ids.end(),
                                  s.nodes.begin(),
                                  s.nodes.end());
+          AssertThrow((s.before == ContactSurface::no_node &&
+                       s.after == ContactSurface::no_node) ||
+                        (!s.periodic && !s.closed && s.nodes.size() >= 2),
+                      ExcMessage("ContactKernel: end neighbours need an open "
+                                 "surface of two nodes or more."));
+          for (const unsigned int g : {s.before, s.after})
+            if (g != ContactSurface::no_node)
+              {
+                AssertThrow(std::find(s.nodes.begin(), s.nodes.end(), g) ==
+                              s.nodes.end(),
+                            ExcMessage("ContactKernel: an end neighbour is a "
+                                       "node of its own surface."));
+                result.node_ids.push_back(g);
+              }
         }
       std::sort(result.node_ids.begin(), result.node_ids.end());
       result.node_ids.erase(std::unique(result.node_ids.begin(),
@@ -177,6 +191,7 @@ namespace GrainShear
       local.assign(surfaces.size(), {});
       position_in.assign(surfaces.size(), std::vector<int>(n_local, -1));
       seg_a.assign(surfaces.size(), {});
+      n_contact_segments.clear();
       seg_b.assign(surfaces.size(), {});
       seg_prev.assign(surfaces.size(), {});
       seg_next.assign(surfaces.size(), {});
@@ -207,7 +222,33 @@ namespace GrainShear
               seg_prev[i].push_back(e > 0 ? int(e) - 1 : (loop ? n_seg - 1 : -1));
               seg_next[i].push_back(e + 1 < n_seg ? int(e) + 1 : (loop ? 0 : -1));
             }
-          max_segments = std::max(max_segments, n_seg);
+          // Geometry-only segments to the end neighbours, after the
+          // contact segments: linked as neighbours, never hashed.
+          n_contact_segments.push_back(n_seg);
+          const auto local_of = [&](const unsigned int id) {
+            return static_cast<unsigned int>(
+              std::lower_bound(result.node_ids.begin(),
+                               result.node_ids.end(),
+                               id) -
+              result.node_ids.begin());
+          };
+          if (surfaces[i].before != ContactSurface::no_node)
+            {
+              seg_prev[i][0] = seg_a[i].size();
+              seg_a[i].push_back(local_of(surfaces[i].before));
+              seg_b[i].push_back(local[i][0]);
+              seg_prev[i].push_back(-1);
+              seg_next[i].push_back(-1);
+            }
+          if (surfaces[i].after != ContactSurface::no_node)
+            {
+              seg_next[i][n_seg - 1] = seg_a[i].size();
+              seg_a[i].push_back(local[i][n_nodes - 1]);
+              seg_b[i].push_back(local_of(surfaces[i].after));
+              seg_prev[i].push_back(-1);
+              seg_next[i].push_back(-1);
+            }
+          max_segments = std::max<unsigned int>(max_segments, seg_a[i].size());
           max_nodes    = std::max(max_nodes, n_nodes);
         }
 
@@ -247,16 +288,18 @@ namespace GrainShear
       hashed_surface      = master;
       const auto  &a      = seg_a[master];
       const auto  &b      = seg_b[master];
-      const size_t n_seg  = a.size();
+      const size_t n_all  = a.size();
+      const size_t n_seg  = n_contact_segments[master];
       double       extent = 0.;
-      for (size_t e = 0; e < n_seg; ++e)
+      for (size_t e = 0; e < n_all; ++e)
         {
           seg_d[e]            = minimum_image(x[b[e]] - x[a[e]]);
           const double length = seg_d[e].norm();
           seg_n[e]            = outward_normal(master, seg_d[e]);
           seg_inv_len2[e]     = 1. / (length * length);
           capture[e]          = prm.capture_depth * length;
-          extent              = std::max(extent, length + 2. * capture[e]);
+          if (e < n_seg)
+            extent = std::max(extent, length + 2. * capture[e]);
         }
       AssertThrow(extent > 0.,
                   ExcMessage("ContactKernel: all segments of a surface have "
@@ -423,7 +466,9 @@ namespace GrainShear
               // (or after its end) too. Push out along the vertex normal.
               const bool beyond_end = l.xi > 1.;
               const int  f          = beyond_end ? next[e] : prev[e];
-              if (f < 0)
+              // (No vertex contact with an end neighbour's segment: it
+              // carries no contact.)
+              if (f < 0 || f >= int(n_contact_segments[master]))
                 continue;
               const Local nb = geometry(f);
               if (!(nb.g < 0.) || (beyond_end ? !(nb.xi < 0.) : !(nb.xi > 1.)))
@@ -463,7 +508,7 @@ namespace GrainShear
                           const unsigned int master_surface,
                           const double       dt)
     {
-      if (seg_a[master_surface].empty())
+      if (n_contact_segments[master_surface] == 0)
         return; // a surface of one node is slave only
       build_hash(master_surface);
       const unsigned int n_known = contacts.size();
@@ -642,7 +687,7 @@ namespace GrainShear
           {
             const unsigned int slave  = side == 0 ? pair.first : pair.second;
             const unsigned int master = side == 0 ? pair.second : pair.first;
-            if (seg_a[master].empty())
+            if (n_contact_segments[master] == 0)
               continue;
             build_hash(master);
             for (unsigned int k = 0; k < local[slave].size(); ++k)
@@ -698,7 +743,7 @@ namespace GrainShear
 
       double shortest = infinity;
       for (unsigned int i = 0; i < surfaces.size(); ++i)
-        for (unsigned int e = 0; e < seg_a[i].size(); ++e)
+        for (unsigned int e = 0; e < n_contact_segments[i]; ++e)
           shortest =
             std::min(shortest,
                      minimum_image(x[seg_b[i][e]] - x[seg_a[i][e]]).norm());

@@ -134,6 +134,15 @@ namespace GrainShear
             }
           facet_faces.push_back(faces);
         }
+      // Each node's neighbours along its grain's boundary (any facet).
+      next_node.assign(node_dof_x.size(), ContactSurface::no_node);
+      previous_node.assign(node_dof_x.size(), ContactSurface::no_node);
+      for (const auto &faces : facet_faces)
+        for (const Face &f : faces)
+          {
+            next_node[f.node[0]]     = f.node[1];
+            previous_node[f.node[1]] = f.node[0];
+          }
       failed_facet.assign(facet_id.size(), false);
       n_failed = 0;
       active   = false;
@@ -149,6 +158,7 @@ namespace GrainShear
                   ExcMessage("CrackFaceContact::reinit: update the ghost "
                              "values of the lumped mass first."));
       prm                = parameters;
+
       const unsigned int n = node_dof_x.size();
       const auto        &partitioner = *dofs.partitioner;
       local_x.assign(n, -1);
@@ -240,9 +250,23 @@ namespace GrainShear
             surface_grain.push_back(grain);
           };
           // Open chains start where no face ends; what is left are loops.
+          // An open chain knows where its grain's boundary goes on (intact
+          // facets), so a node off its ends is not taken for penetrating.
           for (unsigned int i = 0; i < faces.size(); ++i)
             if (!used[i] && ends.count(faces[i].node[0]) == 0)
-              chain(i, false);
+              {
+                chain(i, false);
+                ContactSurface &s = surfaces.back();
+                for (const bool end : {false, true})
+                  {
+                    const unsigned int k = end ? s.nodes.back() : s.nodes.front();
+                    const unsigned int g = end ? next_node[k] : previous_node[k];
+                    if (g != ContactSurface::no_node &&
+                        std::find(s.nodes.begin(), s.nodes.end(), g) ==
+                          s.nodes.end())
+                      (end ? s.after : s.before) = g;
+                  }
+              }
           for (unsigned int i = 0; i < faces.size(); ++i)
             if (!used[i])
               chain(i, true);

@@ -72,6 +72,14 @@ namespace GrainShear
      * first one with no shift (a loop, e.g. the whole boundary of a grain;
      * at least three nodes). Differences of positions are always taken to
      * the nearest periodic image, so a loop may straddle x = 0/L.
+     *
+     * before, after (open surfaces only): the nodes where the body's
+     * boundary continues beyond the first and the last node, for geometry
+     * only: the segments to them carry no contact (never masters, their
+     * far nodes never slaves), but decide, as a neighbour segment does,
+     * whether a node near an end vertex is in front of a convex corner and
+     * so outside (e.g. intact grain-boundary facets next to failed ones,
+     * Physics::CrackFaceContact). no_node: the polyline just ends.
      */
     struct ContactSurface
     {
@@ -81,10 +89,13 @@ namespace GrainShear
         right
       };
 
+      static constexpr unsigned int no_node = static_cast<unsigned int>(-1);
+
       std::vector<unsigned int> nodes;
       bool                      periodic = false;
       bool                      closed   = false;
       Outward                   outward  = Outward::left;
+      unsigned int              before = no_node, after = no_node;
     };
 
     /**
@@ -344,6 +355,9 @@ namespace GrainShear
       std::vector<std::vector<unsigned int>> local;
       /// Per surface: position in the surface of each local node, or −1.
       std::vector<std::vector<int>> position_in;
+      /// Per surface: how many of its segments carry contact (the first
+      /// ones; then those to the end neighbours, geometry only).
+      std::vector<unsigned int> n_contact_segments;
       /// Per surface: segments (local node pairs) and their neighbours.
       std::vector<std::vector<unsigned int>> seg_a, seg_b;
       std::vector<std::vector<int>>          seg_prev, seg_next;

@@ -31,7 +31,9 @@ namespace GrainShear
      * segments. Per grain, its contact segments, oriented with the grain on
      * their left, are joined into chains through shared nodes: one kernel
      * surface per chain (Outward::right), open where the chain meets an
-     * intact facet or the specimen's surface, closed when it runs round
+     * intact facet or the specimen's surface (with the intact facet's far
+     * node as the kernel's geometry-only end neighbour, ContactSurface::
+     * before/after), closed when it runs round
      * (a detached grain, or a boundary that spans the period). The kernel
      * pairs every chain of grain a with every chain of grain b for each
      * pair of grains (a, b) that share a failed facet: a face slides over
@@ -190,6 +192,9 @@ namespace GrainShear
       std::vector<int> local_x, local_y;
       /// Whether this rank owns the node.
       std::vector<bool> owned;
+      /// The next and previous node along the node's grain boundary (grain
+      /// on the left), over all facets; ContactSurface::no_node if none.
+      std::vector<unsigned int> next_node, previous_node;
 
       /// Per facet (sorted by id): its id and two faces (side 0, side 1).
       std::vector<std::uint64_t>        facet_id;
