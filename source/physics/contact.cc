@@ -97,6 +97,16 @@ namespace GrainShear
       prm.leave_subsection();
     }
 
+    bool
+    ContactKernel::is_slave(const unsigned int surface, const unsigned int k) const
+    {
+      // An end node that goes on into a geometry-only neighbour is held by
+      // what that neighbour stands for (a bonded facet), not by contact.
+      const ContactSurface &S = surfaces[surface];
+      return !((k == 0 && S.before != ContactSurface::no_node) ||
+               (k + 1 == S.nodes.size() && S.after != ContactSurface::no_node));
+    }
+
     Tensor<1, 2>
     ContactKernel::minimum_image(Tensor<1, 2> d) const
     {
@@ -516,6 +526,8 @@ namespace GrainShear
         {
           if (position_in[master_surface][s] >= 0)
             continue; // a node of both surfaces is never its own slave
+          if (!is_slave(slave_surface, position_in[slave_surface][s]))
+            continue;
           Contact c;
           if (!find_contact(s, master_surface, c, nullptr))
             continue;
@@ -693,7 +705,7 @@ namespace GrainShear
             for (unsigned int k = 0; k < local[slave].size(); ++k)
               {
                 const unsigned int s = local[slave][k];
-                if (position_in[master][s] >= 0)
+                if (position_in[master][s] >= 0 || !is_slave(slave, k))
                   continue;
                 Contact c;
                 double  gap;

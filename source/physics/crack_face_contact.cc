@@ -159,6 +159,7 @@ namespace GrainShear
                              "values of the lumped mass first."));
       prm                = parameters;
 
+
       const unsigned int n = node_dof_x.size();
       const auto        &partitioner = *dofs.partitioner;
       local_x.assign(n, -1);

@@ -79,7 +79,10 @@ namespace GrainShear
      * far nodes never slaves), but decide, as a neighbour segment does,
      * whether a node near an end vertex is in front of a convex corner and
      * so outside (e.g. intact grain-boundary facets next to failed ones,
-     * Physics::CrackFaceContact). no_node: the polyline just ends.
+     * Physics::CrackFaceContact). The end node next to such a neighbour is
+     * a master node but never a slave: what the neighbour stands for holds
+     * it (a crack tip's node, tied to its partner by the intact facet's
+     * cohesive point). no_node: the polyline just ends.
      */
     struct ContactSurface
     {
@@ -337,6 +340,11 @@ namespace GrainShear
       /// Largest penetration of the enforced slave sides; fills the gaps.
       double
       measure(ContactResult &result);
+
+      /// Whether node @p k of surface @p surface is ever a slave: not an end
+      /// node with an end neighbour (ContactSurface::before/after).
+      bool
+      is_slave(const unsigned int surface, const unsigned int k) const;
 
       /// d with its x component taken to the nearest periodic image.
       dealii::Tensor<1, 2>

@@ -1,0 +1,74 @@
+// ContactSurface::after, a geometry-only end neighbour. Master: the open
+// surface a = (0, 0), b = (1, 0) um (outward +y), whose body goes on beyond
+// b to c = (0.5, -0.3) um: a sharp convex corner at b (the body is the
+// 31 deg wedge between b->a and b->c, as a grain at a junction), unit
+// masses, dt = 1 ns, slaves of mass 1 at rest.
+// (a) Slave S = (0.9, -0.1) um projects on a-b at xi = 0.9, 0.1 um behind
+//     its line, but in front of the line b-c (signed distance
+//     +0.034 um / 0.583 = 0.0583 um): outside the body. Without the
+//     neighbour the kernel cannot know and pushes it out (status slave,
+//     0.1 um); with after = c it is left alone: dv = 0, ds = 0, no status.
+// (b) Slave T = (0.9, -0.02) um, behind both lines (-0.0583 um from b-c):
+//     inside the wedge: a contact with either, its depth 0.02 um removed.
+// (c) Slave U = (0.7, -0.2) um, 0.2 um behind a-b (xi = 0.7) and 0.029 um
+//     in front of b-c: left alone with the neighbour, as (a).
+// Momentum change zero in all cases.
+#include <grainshear/physics/contact.h>
+
+#include <cmath>
+
+#include "tests.h"
+
+using namespace GrainShear::Physics;
+using dealii::deallog;
+using dealii::Tensor;
+
+namespace
+{
+  using GrainShearTests::vec;
+
+  /// One correction of slave @p s against the master, with or without c.
+  void
+  run(const char *name, const Tensor<1, 2> &s, const bool neighbour)
+  {
+    std::vector<Tensor<1, 2>> x = {vec(0., 0.), vec(1e-6, 0.), vec(0.5e-6, -0.3e-6), s};
+    std::vector<Tensor<1, 2>> v(4);
+    std::vector<double>       m(4, 1.);
+    ContactSurface            master, slave;
+    master.nodes   = {0, 1};
+    master.outward = ContactSurface::Outward::left;
+    if (neighbour)
+      master.after = 2;
+    slave.nodes = {3};
+    ContactParameters prm;
+    ContactKernel     kernel;
+    ContactResult     result;
+    kernel.reinit(prm, {master, slave}, {{1, 0}}, 0., result);
+    kernel.correct({dealii::make_array_view(x),
+                    dealii::make_array_view(v),
+                    dealii::make_array_view(m),
+                    1e-9},
+                   result);
+    unsigned int l = 0;
+    while (result.node_ids[l] != 3)
+      ++l;
+    const Tensor<1, 2> moved =
+      1e-9 * result.velocity_increment[l] + result.position_increment[l];
+    deallog << name << (neighbour ? ", with the neighbour" : ", without")
+            << ": status " << int(result.surfaces[1][0].status)
+            << ", slave moved by (" << 1e9 * moved[0]
+            << ", " << 1e9 * moved[1] << ") nm, momentum change 0: "
+            << (result.momentum_change.norm() < 1e-30) << std::endl;
+  }
+} // namespace
+
+int
+main()
+{
+  GrainShearTests::initlog(4);
+  run("(a) outside, off the corner", vec(0.9e-6, -0.1e-6), false);
+  run("(a) outside, off the corner", vec(0.9e-6, -0.1e-6), true);
+  run("(b) inside the wedge", vec(0.9e-6, -0.02e-6), false);
+  run("(b) inside the wedge", vec(0.9e-6, -0.02e-6), true);
+  run("(c) outside, further along", vec(0.7e-6, -0.2e-6), true);
+}
