@@ -49,6 +49,11 @@ namespace GrainShear
       /// plastic first contact of node pairs, friction (−contact_work) and
       /// what rough sliding loses; ≥ 0 (doc/contact_kernel.md, "Energy").
       double contact_loss = 0;
+      /// The same two for the crack-face contact of failed grain boundaries
+      /// (Physics::CrackFaceContact), accumulated (J/m): the work of its
+      /// impulses and the energy it removed.
+      double crack_contact_work = 0;
+      double crack_contact_loss = 0;
       /// Steps whose contact sweeps left a penetration above the tolerance.
       unsigned int contact_unconverged_steps = 0;
       /// Per contact interface (0: target-specimen, 1: specimen-flyer), zero
@@ -69,8 +74,8 @@ namespace GrainShear
       /// holds against their force (doc/contact_kernel.md, "Energy").
       double half_kick_energy = 0;
       /// E_kin − E_half-kick + E_stored + ψ_coh + W_plastic + D_coh +
-      /// W_friction + L_contact − E_0 − W_boundary (J/m), E_0 with its own
-      /// half-kick term.
+      /// W_friction + L_contact + L_crack − E_0 − W_boundary (J/m), E_0 with
+      /// its own half-kick term.
       double energy_balance_error = 0;
       /// Per body (target, specimen, flyer): largest nodal temperature (K)
       /// and largest equivalent plastic strain rate at a point (1/s).
