@@ -54,7 +54,9 @@
 //     the Penetration stop 0.1 h and 3 x the penalty's compliance of the
 //     flat case (measured 0.139 h): the failure this class removes.
 // (8) Energy: E_kin - E_half-kick + E_bulk + psi_coh + D_coh + L_crack -
-//     W_crack - W_d, E_half-kick = sum 1/8 dt^2 f^2/m of the last half kick
+//     W_d (L_crack the energy the crack contact removed), E_half-kick =
+//     sum 1/2 m |dv|^2 of the last half kick as the nodes keep it (after the
+//     projection; 1/8 dt^2 f^2/m without it)
 //     (as the time loop counts it, doc/contact_kernel.md), within 1e-5 W_d
 //     in every variant (measured <= 3e-6). Without that term the contact
 //     runs show +2 % of W_d: the half kick 1/2 dt f/m (about 80 m/s here)
@@ -236,6 +238,8 @@ namespace
     // trapezoidal: the drive's work is the driven nodes' kinetic energy
     // minus it (their velocities, ramped linearly, are set exactly).
     std::vector<double> du(n_owned, 0.);
+    // The second half kick as the nodes keep it (after the projection).
+    std::vector<double> v_before_kick(n_owned, 0.), last_kick(n_owned, 0.);
     const auto          force_work = [&]() {
       double w = 0;
       for (unsigned int i = 0; i < n_owned; ++i)
@@ -342,10 +346,14 @@ namespace
           }
         forces();
         injected -= force_work();
+        for (unsigned int i = 0; i < n_owned; ++i)
+          v_before_kick[i] = v.local_element(i);
         kick();
         drive(t + dt);
         if (variant == Variant::contact)
           crack.project_velocities(u, v, dt);
+        for (unsigned int i = 0; i < n_owned; ++i)
+          last_kick[i] = v.local_element(i) - v_before_kick[i];
         t += dt;
         // Penetration of crack faces: once every facet has failed (the
         // intact springs overlap by sigma/k_n before).
@@ -370,9 +378,8 @@ namespace
     for (unsigned int i = 0; i < n_owned; ++i)
       {
         kinetic += 0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
-        if (face[i] == 0 && mass.local_element(i) > 0)
-          kinetic -= 0.125 * dt * dt * f.local_element(i) * f.local_element(i) /
-                     mass.local_element(i);
+        if (face[i] == 0)
+          kinetic -= 0.5 * mass.local_element(i) * last_kick[i] * last_kick[i];
         if (face[i] != 0)
           injected += 0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
       }
@@ -388,7 +395,7 @@ namespace
     out.loss        = crack.loss();
     out.drive       = global[4];
     out.balance = global[0] + global[1] + global[2] + global[3] + out.loss -
-                  out.work - out.drive;
+                  out.drive;
     out.failed = Utilities::MPI::sum(sums.n_failed, comm);
     return out;
   }

@@ -360,7 +360,6 @@ namespace GrainShear
           const double       m = node_mass[k];
           accumulated_work += m * ((velocity[k] + dv) * dv);
           accumulated_loss += 0.5 * m * dv.norm_square();
-          last_projection_loss += 0.5 * m * dv.norm_square();
           for (unsigned int c = 0; c < 2; ++c)
             {
               const int i = c == 0 ? local_x[k] : local_y[k];
