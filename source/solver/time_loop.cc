@@ -688,7 +688,10 @@ namespace GrainShear
         half_kick_energy = 0.;
         for (unsigned int i = 0; i < n; ++i)
           if (mi[i] > 0.)
-            half_kick_energy += 0.5 * (vv[i] - velocity_before_kick[i]) * (vv[i] - velocity_before_kick[i]) / mi[i];
+            {
+              const double kick = vv[i] - velocity_before_kick[i];
+              half_kick_energy += 0.5 * kick * kick / mi[i];
+            }
         // Power of the boundary tractions t = −C (v − v∞), trapezoidal in time.
         double power = 0;
         for (const unsigned int i : damped_dofs)
