@@ -955,12 +955,11 @@ namespace GrainShear
       std::string non_finite_column;
       if (with_history_row)
         {
-          const auto values  = Output::history_values(history_rows.back());
-          const auto columns = Output::history_columns();
+          const auto values = Output::history_values(history_rows.back());
           for (unsigned int i = 0; i < values.size(); ++i)
             if (!std::isfinite(values[i]))
               {
-                non_finite_column = columns[i];
+                non_finite_column = Output::history_columns()[i];
                 break;
               }
         }
