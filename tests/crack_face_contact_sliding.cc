@@ -17,13 +17,17 @@
 //     below the current boundary polyline of the other (a geometric measure
 //     of the test's own, not the kernel's), sampled every 10 steps once all
 //     facets have failed, below 1e-4 h (the kernel's tolerance is 1e-6 of
-//     the shortest segment; measured 8e-12 h).
+//     the shortest segment, but the crack faces keep a step's initial
+//     depth; measured 1.7e-5 h with friction, 5e-5 h on the kinks of (7)).
 // (2) Work: frictionless contact never does positive work (the kernel's
 //     design, doc/contact_kernel.md): the accumulated crack-contact work is
-//     at most 1e-8 of the drive work W_d at every sample (0 up to the
-//     sweeps' convergence: Gauss-Seidel residuals of 1e-9 h times impulses
-//     of sigma h dt allow 5e-5 W_d over the run; measured <= 0 here, 5e-9
-//     in (7)), and above -1e-6 W_d at the end (a frictionless persistent
+//     at most 1e-8 of the drive work W_d at every sample on the flat
+//     boundary, 1e-5 on the kinked one of (7) (0 up to the sweeps'
+//     convergence: Gauss-Seidel residuals of 1e-9 h times impulses of
+//     sigma h dt allow 5e-5 W_d over the run; measured <= 0 here, 4e-6 in
+//     (7), where the crack faces keep the depth a step begins with instead
+//     of shifting it out, ContactParameters::position_correction), and
+//     above -1e-6 W_d at the end (a frictionless persistent
 //     contact dissipates nothing). W_d = the
 //     driven nodes' kinetic energy minus the work of the internal forces on
 //     them (trapezoidal), their velocities being set exactly.
@@ -65,8 +69,8 @@
 //     projection, the time loop's default), printed with the checks that
 //     hold: penetration, sliding, balance within 1e-4 W_d. Measured, to
 //     know: on the zigzag its frictionless work is positive (largest
-//     +3.4e-4 W_d, where the correction alone stays <= 5e-9), and the
-//     Coulomb dissipation of (6) is 0.922 of the reference (0.992 without).
+//     +2.6e-4 W_d, where the correction alone stays <= 4e-6), and the
+//     Coulomb dissipation of (6) is 0.936 of the reference (0.992 without).
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/grid_tools.h>
 
@@ -464,8 +468,8 @@ main(int argc, char **argv)
   const Figures g      = run(Variant::pair_only, 0., zigzag);
   deallog << "zigzag, contact: sliding / h " << r(e.sliding / h) << " (> 3: "
           << (e.sliding > 3 * h) << "); largest penetration / h below 1e-4: "
-          << (e.penetration < 1e-4 * h) << "; crack contact work never above 1e-8 W_d: "
-          << (e.largest_work <= 1e-8) << ", at the end / W_d " << r(e.work / e.drive, 2)
+          << (e.penetration < 1e-4 * h) << "; crack contact work never above 1e-5 W_d: "
+          << (e.largest_work <= 1e-5) << ", at the end / W_d " << r(e.work / e.drive, 2)
           << std::endl;
   deallog << "zigzag, Crack face contact = false: penetration / h "
           << r(g.penetration / h) << ", above the Penetration stop 0.1 and 3 x "

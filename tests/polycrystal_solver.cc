@@ -39,7 +39,8 @@
 //     doc/contact_kernel.md), and changes by less than 0.2 % E0 after it
 //     (during the cracking).
 // (c) The spall run's rounded histories and failed-facet count are printed:
-//     the .mpirun=1 and .mpirun=2 outputs are identical.
+//     the .mpirun=1 and .mpirun=2 outputs agree to round-off (3e-4 relative
+//     in v_rear at 4 ns, which can move the last printed digit).
 #include <iomanip>
 #include <sstream>
 

@@ -76,18 +76,17 @@ namespace GrainShear
                         "true, else of the failed points' return mapping.");
       prm.declare_entry(
         "Crack face contact",
-        "false",
+        "true",
         dealii::Patterns::Bool(),
-        "true: once a point of a facet has failed, the faces of the facet "
-        "join a node-to-segment contact (the Physics/Contact kernel, Coulomb "
-        "with the Friction coefficient of this subsection) against the "
-        "failed faces of the grains they border, however far they slide (the "
-        "paper's impenetrability condition at large displacements, Secs. "
-        "2.3-2.4), and failed points carry no force. false (default, for "
-        "now: with many failed facets the correction is slow and not yet "
-        "robust, doc/cohesive.md): failed points keep the compressive penalty "
-        "and friction on their original node pair only, which holds only "
-        "while the faces stay within a facet of each other (doc/cohesive.md, "
+        "true (default): once a point of a facet has failed, the faces of "
+        "the facet join a node-to-segment contact (the Physics/Contact "
+        "kernel, Coulomb with the Friction coefficient of this subsection) "
+        "against the crack faces of the grains they meet, however far they "
+        "slide (the paper's impenetrability condition at large "
+        "displacements, Secs. 2.3-2.4), and failed points carry no force. "
+        "false: failed points keep the compressive penalty and friction on "
+        "their original node pair only, which holds only while the faces "
+        "stay within a facet of each other (doc/cohesive.md, "
         "\"Crack faces\").");
       prm.declare_entry(
         "Minimum critical opening",

@@ -52,7 +52,8 @@ namespace GrainShear
               "contact_shear_traction_GPa_flyer",
               "effective_friction_flyer",
               "sliding_um_flyer",
-              "half_kick_energy_J_per_m"};
+              "half_kick_energy_J_per_m",
+              "crack_face_depth_um"};
     }
 
     std::vector<double>
@@ -100,7 +101,8 @@ namespace GrainShear
               1e-9 * r.contact[1].shear_traction,
               r.contact[1].friction_coefficient,
               1e6 * r.contact[1].sliding,
-              r.half_kick_energy};
+              r.half_kick_energy,
+              1e6 * r.crack_face_depth};
     }
 
     HistoryWriter::HistoryWriter(const std::string &filename,

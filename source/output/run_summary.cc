@@ -22,11 +22,12 @@ namespace GrainShear
                         first.stored_energy + first.cohesive_stored_energy;
       // Percent of E0; an empty run (E0 = 0) reports absolute values.
       const double to_percent = E0 > 0 ? 100. / E0 : 1.;
-      double       max_error = 0, max_work = 0, max_excess = 0;
+      double max_error = 0, max_work = 0, max_excess = 0, max_crack_work = 0;
       for (const HistoryRow &r : rows)
         {
           max_error = std::max(max_error, std::abs(r.energy_balance_error));
           max_work  = std::max(max_work, r.contact_work);
+          max_crack_work = std::max(max_crack_work, r.crack_contact_work);
           max_excess =
             std::max(max_excess,
                      r.kinetic_energy + r.stored_energy +
@@ -63,6 +64,15 @@ namespace GrainShear
           << "cohesive dissipation, final (% E0) = "
           << clean(last.cohesive_dissipated_energy) << '\n'
           << "cracked fraction failed, final = " << last.cracked_fraction_failed
+          << '\n'
+          << "failed facets, final = " << last.n_failed_facets << '\n'
+          << "max crack-face contact work (% E0) = " << clean(max_crack_work)
+          << '\n'
+          << "crack-face contact work, final (% E0) = "
+          << clean(last.crack_contact_work) << '\n'
+          << "crack-face contact loss, final (% E0) = "
+          << clean(last.crack_contact_loss) << '\n'
+          << "largest crack-face depth (um) = " << 1e6 * last.crack_face_depth
           << '\n';
     }
   } // namespace Output

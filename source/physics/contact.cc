@@ -507,6 +507,12 @@ namespace GrainShear
                 }
             }
         }
+      // The nearest face decides: a node closer to a segment it is in front
+      // of than to the one it is behind is outside (a wedge: a node on one
+      // face of a grain's corner lies behind the other face's line, within
+      // its span, by the corner's width there).
+      if (found && best_outside < best_depth)
+        found = false;
       if (gap != nullptr)
         *gap = found ? -best_depth : best_outside;
       contact.slave = s;
@@ -540,6 +546,7 @@ namespace GrainShear
           c.slave_surface  = slave_surface;
           c.master_surface = master_surface;
           start_geometry(c, dt);
+          c.start_shift_gap = shift_gap(c);
           contacts.push_back(c);
         }
     }
@@ -572,9 +579,38 @@ namespace GrainShear
       const Tensor<1, 2> xb = x[c.b] - dt * v[c.b];
       const Tensor<1, 2> d  = minimum_image(xb - xa);
       const Tensor<1, 2> r  = minimum_image(xs - xa);
-      c.start_w_b    = std::clamp((r * d) / d.norm_square(), 0., 1.);
+      const double       xi = (r * d) / d.norm_square();
+      c.start_w_b    = std::clamp(xi, 0., 1.);
       c.start_normal = outward_normal(c.master_surface, d);
       c.start_gap    = (r - c.start_w_b * d) * c.start_normal;
+      // Off the segment's end at the step's start: at a convex vertex the
+      // body is bounded there by the neighbour segment too, and a slave in
+      // front of the neighbour's line was outside (sliding over a ridge),
+      // not behind this segment's extended line. Without this the depth
+      // of every ridge crossing counted as depth the step began with.
+      if (xi >= 0. && xi <= 1.)
+        return;
+      const unsigned int ms = c.master_surface;
+      const int          e  = position_in[ms][c.a];
+      const int          f  = xi < 0. ? seg_prev[ms][e] : seg_next[ms][e];
+      if (f < 0)
+        return;
+      const Tensor<1, 2> xf =
+        x[seg_a[ms][f]] - dt * v[seg_a[ms][f]];
+      const Tensor<1, 2> df =
+        minimum_image(x[seg_b[ms][f]] - dt * v[seg_b[ms][f]] - xf);
+      const Tensor<1, 2> nf = outward_normal(ms, df);
+      const bool convex = xi < 0. ? (nf * d < 0.) : (c.start_normal * df < 0.);
+      if (convex)
+        c.start_gap = std::max(c.start_gap, minimum_image(xs - xf) * nf);
+    }
+
+    double
+    ContactKernel::shift_gap(const Contact &c) const
+    {
+      const double w_b = c.a == c.b ? 0. : c.start_w_b;
+      return (shift[c.slave] - (1. - w_b) * shift[c.a] - w_b * shift[c.b]) *
+             c.start_normal;
     }
 
     double
@@ -621,6 +657,11 @@ namespace GrainShear
       const auto relative_velocity = [&]() {
         return v[s] - w_a * v[c.a] - w_b * v[c.b];
       };
+      // Without position correction the depth the step began with stays:
+      // the gap is only kept from falling below min(g0, 0).
+      const double g0 = c.start_gap + shift_gap(c) - c.start_shift_gap;
+      if (!prm.position_correction && g0 < 0.)
+        g -= g0;
       if (!(g < 0.) && !(c.lambda_n > 0.))
         return 0.;
       // The contact's residual: penetration, or a gap left open while it
@@ -629,12 +670,14 @@ namespace GrainShear
 
       // Depth already there at the step's start (g0 = g − Δt ġ < 0) goes
       // by position only (Cirak & West 2005): no velocity kick for depth
-      // this step's motion did not make.
-      double positional = 0.;
-      if (g < 0. && c.start_gap < 0.)
+      // this step's motion did not make. g0 follows the position-only
+      // shifts of every contact, this one's and the others': depth a
+      // neighbour's shift pushes a slave into (two segments at a vertex,
+      // a triple junction of crack faces) is no motion either, and a kick
+      // for it would pump energy in.
+      if (g < 0. && g0 < 0. && prm.position_correction)
         {
-          positional           = std::min(-c.start_gap, -g);
-          c.start_gap += positional;
+          const double positional = std::min(-g0, -g);
           const Tensor<1, 2> P = (positional / K) * n;
           push(P, x);
           push(P, shift);
@@ -645,7 +688,16 @@ namespace GrainShear
       // Normal impulse to close the predicted gap, accumulated over the
       // iterations and never tensile (projected Gauss-Seidel): a contact
       // that other pushes have opened gives its impulse back, down to 0.
-      const double lambda_n = std::max(0., c.lambda_n - g / (dt * K));
+      double lambda_n = std::max(0., c.lambda_n - g / (dt * K));
+      // Without position correction the impulse at most stops the
+      // approach along its own direction (Cirak & West 2005): depth the
+      // approach did not make (a clamped projection past a segment's end,
+      // a segment that rotated) is left, not kicked out, and a single
+      // contact's impulse never does positive work.
+      if (!prm.position_correction)
+        lambda_n = std::min(lambda_n,
+                            c.lambda_n +
+                              std::max(0., -(relative_velocity() * n)) / K);
       const double d_n      = lambda_n - c.lambda_n;
       c.lambda_n            = lambda_n;
       Tensor<1, 2> impulse  = d_n * n;
@@ -669,17 +721,23 @@ namespace GrainShear
           push(impulse, v);
           push(dt * impulse, x); // the predicted positions move with v
         }
+      // Without position correction the depth left is by design: the
+      // contact has converged when its impulses stop changing.
+      if (!prm.position_correction)
+        return (std::abs(d_n) + d_t) * dt * K;
       return residual + d_t * dt * K;
     }
 
     void
-    ContactKernel::iterate(const double dt, const double tolerance)
+    ContactKernel::iterate(const double       dt,
+                           const double       tolerance,
+                           const std::size_t first)
     {
       for (unsigned int iteration = 0; iteration < max_iterations; ++iteration)
         {
           double residual = 0.;
-          for (Contact &c : contacts)
-            residual = std::max(residual, resolve(c, dt));
+          for (std::size_t k = first; k < contacts.size(); ++k)
+            residual = std::max(residual, resolve(contacts[k], dt));
           if (residual <= iteration_tolerance * tolerance)
             return;
         }
@@ -768,9 +826,14 @@ namespace GrainShear
       result.n_sweeps  = 0;
       contacts.clear();
       double left = 0.;
+      // Gauss-Seidel over all contacts after every pass costs pairs x
+      // contacts x iterations: fine for the two interfaces of the stack,
+      // quadratic for the hundreds of chain pairs of a cracked polycrystal.
+      const bool many_pairs = pairs.size() > 4;
       for (unsigned int sweep = 0; sweep < prm.max_sweeps && !pairs.empty();
            ++sweep)
         {
+          const std::size_t n_before_sweep = contacts.size();
           // Each pass searches the state the earlier ones corrected, so the
           // reverse pass only adds what still penetrates: no redundant pairs
           // of contacts for one touching pair of nodes (their split, and
@@ -779,16 +842,27 @@ namespace GrainShear
             for (unsigned int side = 0; side < (prm.symmetric ? 2u : 1u);
                  ++side)
               {
+                const std::size_t n_known = contacts.size();
                 search(side == 0 ? pair.first : pair.second,
                        side == 0 ? pair.second : pair.first,
                        dt);
-                iterate(dt, tolerance);
+                // With many pairs (crack faces) only the pass's new
+                // contacts; all of them once the sweep's searches are done.
+                if (!many_pairs)
+                  iterate(dt, tolerance, 0);
+                else if (contacts.size() > n_known)
+                  iterate(dt, tolerance, n_known);
               }
+          if (many_pairs)
+            iterate(dt, tolerance, 0);
           if (sweep == 0)
             result.n_contacts = contacts.size();
           result.n_sweeps = sweep + 1;
           left            = measure(result);
-          if (left <= tolerance)
+          // Without position correction the depth a step began with is
+          // left by design: converged once a sweep finds no new contact.
+          if (left <= tolerance ||
+              (!prm.position_correction && contacts.size() == n_before_sweep))
             {
               result.converged = true;
               break;
@@ -830,7 +904,7 @@ namespace GrainShear
                  static_cast<unsigned int>(position_in[c.master_surface][c.a]),
                  static_cast<unsigned int>(position_in[c.master_surface][c.b]),
                  c.w_b,
-                 c.start_gap,
+                 c.start_gap + shift_gap(c) - c.start_shift_gap,
                  c.depth,
                  c.shift,
                  c.lambda_n,

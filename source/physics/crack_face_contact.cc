@@ -143,6 +143,55 @@ namespace GrainShear
             next_node[f.node[0]]     = f.node[1];
             previous_node[f.node[1]] = f.node[0];
           }
+      // Grains that meet at a point: their boundary nodes at the same
+      // reference point (to the nearest periodic image), by a sweep in x.
+      std::vector<unsigned int> grain_of_node(node_dof_x.size());
+      for (const auto &faces : facet_faces)
+        for (const Face &f : faces)
+          grain_of_node[f.node[0]] = grain_of_node[f.node[1]] = f.grain;
+      std::vector<unsigned int> order(node_dof_x.size());
+      for (unsigned int k = 0; k < order.size(); ++k)
+        order[k] = k;
+      std::sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
+        return node_reference[a][0] < node_reference[b][0];
+      });
+      double shortest = std::numeric_limits<double>::infinity();
+      for (const auto &faces : facet_faces)
+        {
+          Tensor<1, 2> d =
+            node_reference[faces[0].node[1]] - node_reference[faces[0].node[0]];
+          d[0]     = minimum_image(d[0], period);
+          shortest = std::min(shortest, d.norm());
+        }
+      const double tolerance = 1e-6 * shortest;
+      touching_grains.clear();
+      const auto touch = [&](const unsigned int a, const unsigned int b) {
+        Tensor<1, 2> d = node_reference[a] - node_reference[b];
+        d[0]           = minimum_image(d[0], period);
+        const unsigned int ga = grain_of_node[a], gb = grain_of_node[b];
+        if (ga != gb && d.norm() < tolerance)
+          touching_grains.insert({std::min(ga, gb), std::max(ga, gb)});
+      };
+      for (unsigned int i = 0; i < order.size(); ++i)
+        for (unsigned int j = i + 1;
+             j < order.size() && node_reference[order[j]][0] -
+                                     node_reference[order[i]][0] <
+                                   tolerance;
+             ++j)
+          touch(order[i], order[j]);
+      // Across x = 0/L (a node on the periodic boundary is one DoF, listed
+      // once; grains on both sides of it meet through their other nodes).
+      if (period > 0.)
+        for (unsigned int i = 0; i < order.size() &&
+                                 node_reference[order[i]][0] -
+                                     node_reference[order.front()][0] <
+                                   tolerance;
+             ++i)
+          for (unsigned int j = order.size(); j-- > 0 &&
+                                              node_reference[order.back()][0] -
+                                                  node_reference[order[j]][0] <
+                                                tolerance;)
+            touch(order[i], order[j]);
       failed_facet.assign(facet_id.size(), false);
       n_failed = 0;
       active   = false;
@@ -157,7 +206,11 @@ namespace GrainShear
                     mass.get_partitioner()->n_ghost_indices() == 0,
                   ExcMessage("CrackFaceContact::reinit: update the ghost "
                              "values of the lumped mass first."));
-      prm                = parameters;
+      prm = parameters;
+      // Depth a step begins with is kept, not shifted out: the nodes of
+      // crack faces next to intact facets are held by stiff cohesive
+      // points (ContactParameters::position_correction).
+      prm.position_correction = false;
 
 
       const unsigned int n = node_dof_x.size();
@@ -273,6 +326,13 @@ namespace GrainShear
             if (!used[i])
               chain(i, true);
         }
+      // Besides the grains of a failed facet, every two grains with crack
+      // faces that meet at a point (a triple junction, four grains at a
+      // point): a corner of one slides into the other without a failed
+      // facet between them.
+      for (const auto &[a, b] : touching_grains)
+        if (surfaces_of_grain.count(a) > 0 && surfaces_of_grain.count(b) > 0)
+          grain_pairs.insert({a, b});
       std::vector<ContactPair> pairs;
       for (const auto &[a, b] : grain_pairs)
         for (const unsigned int i : surfaces_of_grain[a])

@@ -281,7 +281,8 @@ namespace GrainShear
       plastic_work  = 0;
       compute_internal_forces(0.);
       boundary_power = 0;
-      half_kick_energy = 0.;
+      half_kick_energy         = 0.;
+      largest_crack_face_depth = 0.;
       for (unsigned int i = 0; i < f.locally_owned_size(); ++i)
         half_kick_energy += 0.125 * stable_step.dt * stable_step.dt *
                             f.local_element(i) * f.local_element(i) *
@@ -507,7 +508,8 @@ namespace GrainShear
         ties.append_new_failures(new_failures);
       else
         cohesive.append_new_failures(new_failures);
-      crack.correct(u, v, f, dt, new_failures);
+      largest_crack_face_depth = std::max(
+        largest_crack_face_depth, crack.correct(u, v, f, dt, new_failures));
       const double tolerance = run_parameters.contact.penetration_stop * 1e-6 *
                                run_parameters.polycrystal.element_size_um;
       if (crack.penetration_exceeded(tolerance))
@@ -832,6 +834,7 @@ namespace GrainShear
         {
           row.crack_contact_work = crack.work();
           row.crack_contact_loss = crack.loss();
+          row.crack_face_depth   = largest_crack_face_depth;
         }
       row.half_kick_energy = global[half_kick];
       row.energy_balance_error =

@@ -143,7 +143,7 @@ namespace GrainShear
         /// Solver option, not used by the law: failed facets' faces join
         /// the crack-face contact (Physics::CrackFaceContact) and their
         /// points carry no force.
-        bool crack_face_contact = false;
+        bool crack_face_contact = true;
         /// Floor δ_min (m) on δ_n = 2 G_IC/T_max: a facet below it gets
         /// δ_n = δ_min (G_IC raised to ½ T_max δ_min, T_max kept). 0: the
         /// draws as they come (the paper's independent Weibull T_max, K_IC).

@@ -73,6 +73,10 @@ namespace GrainShear
       /// system), by this: it is reversible, and large on nodes a contact
       /// holds against their force (doc/contact_kernel.md, "Energy").
       double half_kick_energy = 0;
+      /// Largest depth a crack-face node was left at after the crack-face
+      /// contact's correction, so far in the run (m); the run stops above
+      /// Physics/Contact/Penetration stop × the polycrystal element size.
+      double crack_face_depth = 0;
       /// E_kin − E_half-kick + E_stored + ψ_coh + W_plastic + D_coh +
       /// W_friction + L_contact + L_crack − E_0 − W_boundary (J/m), E_0 with
       /// its own half-kick term.

@@ -45,6 +45,13 @@ namespace GrainShear
       /// of the contacts that pushed in the step (RATTLE); false: the
       /// pressed nodes keep the normal velocity ½Δt f/m of the half kick.
       bool velocity_projection = true;
+      /// Remove depth already there at the step's start by a position-only
+      /// shift (true), or keep it and only stop it from growing (false: the
+      /// impulse closes the gap down to min(g0, 0)). Not a parameter of the
+      /// file: the crack faces use false (a shift of a node held by a stiff
+      /// intact cohesive point stores ½ k Δs², energy the linear f·Δs
+      /// account misses; doc/cohesive.md, "Crack faces").
+      bool position_correction = true;
 
       /// Declare the entries in "Physics/Contact", bound to the members.
       void
@@ -288,6 +295,9 @@ namespace GrainShear
         double               lambda_t = 0.; ///< accumulated tangential one
         double               shift    = 0.; ///< depth removed by position
         double               start_gap = 0.; ///< g0 when found (m)
+        /// The gap change the step's position-only shifts had made when the
+        /// contact was found (m): g0 now is start_gap plus their change since.
+        double               start_shift_gap = 0.;
         double               start_w_b = 0.; ///< N_b at the step's start
         dealii::Tensor<1, 2> start_normal;   ///< n at the step's start
       };
@@ -297,15 +307,21 @@ namespace GrainShear
       double
       resolve(Contact &contact, const double dt);
 
+      /// The gap change of @p contact made by this step's position-only
+      /// shifts so far (all contacts' shifts, along its start geometry).
+      double
+      shift_gap(const Contact &contact) const;
+
       /// The contact's segment at the step's start (positions x̃ − Δt v):
       /// the slave's gap to it, its weight N_b and normal there.
       void
       start_geometry(Contact &contact, const double dt) const;
 
-      /// Gauss-Seidel iterations over all contacts found so far, until no
-      /// residual exceeds a share of @p tolerance (m).
+      /// Gauss-Seidel iterations over the contacts found so far from
+      /// number @p first on, until no residual exceeds a share of
+      /// @p tolerance (m).
       void
-      iterate(const double dt, const double tolerance);
+      iterate(const double dt, const double tolerance, const std::size_t first);
 
       /// Add the contacts of slave surface @p slave against surface
       /// @p master that are not in the list yet.

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -197,6 +198,11 @@ namespace GrainShear
       /// The next and previous node along the node's grain boundary (grain
       /// on the left), over all facets; ContactSurface::no_node if none.
       std::vector<unsigned int> next_node, previous_node;
+
+      /// Pairs of grains that meet at a point of their boundaries (share a
+      /// facet, a triple junction or a point where four grains meet): the
+      /// pairs of grains whose crack faces may touch.
+      std::set<std::pair<unsigned int, unsigned int>> touching_grains;
 
       /// Per facet (sorted by id): its id and two faces (side 0, side 1).
       std::vector<std::uint64_t>        facet_id;

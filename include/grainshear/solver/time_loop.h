@@ -287,6 +287,8 @@ namespace GrainShear
       /// Local ½ Σ m |½Δt f/m|² of the step's second half kick: what the
       /// full-step kinetic energy holds beyond the leapfrog's conserved one.
       double         half_kick_energy = 0;
+      /// Largest crack-face depth left after a correction so far (m).
+      double largest_crack_face_depth = 0;
       std::vector<double> velocity_before_kick; ///< owned v before that kick
       double         initial_energy = 0; ///< global
       std::vector<Output::HistoryRow>      history_rows;
