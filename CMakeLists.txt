@@ -13,7 +13,17 @@ if(NOT CMAKE_BUILD_TYPE MATCHES "^(Release|Debug)$")
 endif()
 
 deal_ii_initialize_cached_variables()
-project(grainshear CXX)
+project(grainshear VERSION 0.3.0 LANGUAGES CXX)
+
+# The revision goes into the histories' first line (with the parameters'
+# hash), so a result file says which code made it.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE GRAINSHEAR_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+  ERROR_QUIET)
+if(NOT GRAINSHEAR_REVISION)
+  set(GRAINSHEAR_REVISION "unknown")
+endif()
 
 # One library holding every layer; main.cc is only the command-line driver.
 file(GLOB_RECURSE GRAINSHEAR_SOURCES CONFIGURE_DEPENDS
@@ -23,6 +33,9 @@ target_include_directories(grainshear_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(grainshear_lib)
 
 add_executable(grainshear ${CMAKE_SOURCE_DIR}/source/main.cc)
+target_compile_definitions(grainshear PRIVATE
+  GRAINSHEAR_VERSION="${PROJECT_VERSION}"
+  GRAINSHEAR_REVISION="${GRAINSHEAR_REVISION}")
 target_link_libraries(grainshear grainshear_lib)
 deal_ii_setup_target(grainshear)
 

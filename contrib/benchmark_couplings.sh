@@ -58,7 +58,7 @@ end
 PRM
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(date -u +%F)"
 for n in 1 2; do
-  mpirun -np "$n" "$GRAINSHEAR_BUILD/grainshear" "$work/bench.prm" > "$work/log$n"
+  mpirun -np "$n" "$GRAINSHEAR_BUILD/grainshear" --overwrite "$work/bench.prm" > "$work/log$n"
   cells=$(sed -n 's/^Mesh: \([0-9]*\) cells.*/\1/p' "$work/log$n")
   facets=$(sed -n 's/^Grain boundaries: \([0-9]*\) facets.*/\1/p' "$work/log$n")
   nodes=$(sed -n 's/^Contact: .* \([0-9]*\) surface nodes.*/\1/p' "$work/log$n")

@@ -60,7 +60,7 @@ for name in contact bonded; do
   prm=$(make_prm "$name")
   echo "friction_cell: $name -> $out/$name"
   start=$(date +%s)
-  mpirun -np "$np" "$exe" "$prm" | tee "$out/$name.log"
+  mpirun -np "$np" "$exe" --overwrite "$prm" | tee "$out/$name.log"
   echo "friction_cell: $name took $(( $(date +%s) - start )) s wall on $np ranks" | tee -a "$out/$name.log"
 done
 

@@ -12,8 +12,10 @@ import sys
 
 
 def read(path):
+    # The first line, "# GrainShear ...", says which code and parameters
+    # made the file; comment lines are skipped.
     with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     if not rows:
         sys.exit(f"plot_histories: {path} has no data rows")
     return {k: [float(r[k]) for r in rows] for k in rows[0]}

@@ -7,7 +7,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/environment.sh"
 bash "$GRAINSHEAR_SOURCE/contrib/install_dependencies.sh"
 grainshear_build
 cd "$GRAINSHEAR_SOURCE"
-mpirun -np 2 "$GRAINSHEAR_BUILD/grainshear" prm/default.prm
+mpirun -np 2 "$GRAINSHEAR_BUILD/grainshear" --overwrite prm/default.prm
 python=$(bash contrib/python_with_matplotlib.sh) ||
   { echo "quickstart: no python3 with matplotlib found"; exit 1; }
 "$python" contrib/plot_histories.py output/default/histories.csv output/default/histories.png

@@ -4,11 +4,14 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
+#include <grainshear/output/run_directory.h>
 #include <grainshear/parameters/run_parameters.h>
 #include <grainshear/solver/time_loop.h>
 
-#include <filesystem>
+#include <cstdint>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace
@@ -17,13 +20,33 @@ namespace
   print_usage(std::ostream &out)
   {
     out
-      << "Usage: grainshear FILE.prm\n"
+      << "Usage: grainshear [--overwrite] FILE.prm\n"
+         "         --overwrite: replace an earlier run in Output/Directory\n"
+         "         (the same as Output/Overwrite = true)\n"
          "       grainshear --print-parameters   every parameter, its default and\n"
          "                                       documentation, as a parameter file\n"
          "       grainshear --help               this text and the parameters\n"
          "Units in parameter files are the paper's: um, us, GPa, m/s, K, degrees.\n"
          "Output goes to Output/Directory: histories.csv, fields (VTU/PVD or\n"
          "HDF5/XDMF) and parameters.prm, the parameters actually used.\n";
+  }
+
+  /// Code version and revision, the file and a 64-bit FNV-1a hash of the
+  /// parameters used (all of them, defaults included): the histories'
+  /// first line, so that a result file says what made it.
+  std::string
+  provenance(const std::string &file, const dealii::ParameterHandler &prm)
+  {
+    std::ostringstream text;
+    prm.print_parameters(text, dealii::ParameterHandler::ShortPRM);
+    std::uint64_t hash = 14695981039346656037ull;
+    for (const unsigned char c : text.str())
+      hash = (hash ^ c) * 1099511628211ull;
+    std::ostringstream s;
+    s << "GrainShear " << GRAINSHEAR_VERSION << " (revision "
+      << GRAINSHEAR_REVISION << "); parameters " << file << ", hash 0x"
+      << std::hex << std::setw(16) << std::setfill('0') << hash;
+    return s.str();
   }
 
   void
@@ -43,6 +66,13 @@ main(int argc, char **argv)
   const MPI_Comm                           comm = MPI_COMM_WORLD;
   const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
 
+  // grainshear [--overwrite] FILE.prm | --print-parameters | --help
+  const bool overwrite = argc == 3 && std::string(argv[1]) == "--overwrite";
+  if (overwrite)
+    {
+      --argc;
+      ++argv;
+    }
   const std::string arg = argc > 1 ? argv[1] : "";
   if (argc != 2 || arg == "--help" || arg == "-h")
     {
@@ -78,16 +108,14 @@ main(int argc, char **argv)
       return 2;
     }
 
+  run.output.overwrite = run.output.overwrite || overwrite;
+  run.output.provenance = provenance(arg, prm);
+
   try
     {
       if (root)
-        {
-          std::filesystem::create_directories(run.output.directory);
-          prm.print_parameters(run.output.directory + "/parameters.prm",
-                               dealii::ParameterHandler::ShortPRM);
-          std::cout << "GrainShear: " << arg << " -> " << run.output.directory
-                    << "/" << std::endl;
-        }
+        std::cout << "GrainShear: " << arg << " -> " << run.output.directory
+                  << "/" << std::endl;
       GrainShear::Solver::TimeLoop simulation(run, comm, std::cout);
       // What setup refuses (a roughness or a polycrystal it cannot mesh, a
       // profile or seeds file with an error) is a problem with the input.
@@ -102,6 +130,26 @@ main(int argc, char **argv)
             std::cerr << "grainshear: error in the input (building the mesh "
                          "and tables): "
                       << GrainShear::Parameters::user_message(e) << std::endl;
+          return 2;
+        }
+      // Nothing is written before the input has passed setup: then the
+      // directory is checked (a used one is refused unless Output/
+      // Overwrite), on every rank alike.
+      try
+        {
+          GrainShear::Output::prepare_run_directory(run.output, comm);
+          if (root)
+            GrainShear::Output::write_atomically(
+              run.output.directory + "/parameters.prm", [&](std::ostream &out) {
+                prm.print_parameters(out, dealii::ParameterHandler::ShortPRM);
+              });
+        }
+      catch (const GrainShear::Output::OutputDirectoryError &e)
+        {
+          simulation.disable_timing_output();
+          if (root)
+            std::cerr << "grainshear: error in the output: " << e.what()
+                      << std::endl;
           return 2;
         }
       // Caught here, with the simulation still alive: its timer must not be
@@ -121,7 +169,13 @@ main(int argc, char **argv)
     }
   catch (const std::exception &e)
     {
-      std::cerr << "grainshear: unexpected error: " << e.what() << std::endl;
+      // An error on one rank only: the others may wait in a collective
+      // call for it, so the message goes out first and then all stop.
+      std::cerr << "grainshear: unexpected error (rank "
+                << dealii::Utilities::MPI::this_mpi_process(comm)
+                << "): " << e.what() << std::endl;
+      if (dealii::Utilities::MPI::n_mpi_processes(comm) > 1)
+        MPI_Abort(comm, 1);
       return 1;
     }
   return 0;

@@ -7,12 +7,18 @@
 // bonded interface, a polycrystal between bonded anvils) are refused the same
 // way. What only mesh building can find (a roughness the width cannot carry,
 // a rough upper surface on a bonded interface) also exits with 2 and a message
-// naming the subsection; it comes after the output directory exists, so those
-// cases write elsewhere. Values that parse but make no physical or practical
+// naming the subsection; setup errors write nothing either (the directory
+// setup_errors is not created). Values that parse but make no physical or practical
 // sense (a melting point below the reference temperature, sizes that would
 // ask for 1e11 cells or more, an initial temperature above melting, an end
-// time of 1e300 us) are refused the same way. A correct file followed by --print-parameters and
-// --help must exit 0.
+// time of 1e300 us) are refused the same way. A used output directory: a
+// short valid run into used_dir succeeds; the same run again exits 2 naming
+// Output/Directory and Output/Overwrite, and leaves the earlier histories
+// alone; with --overwrite it succeeds, removes the earlier run's files (a
+// stale field piece planted there) and keeps the user's other files (a
+// notes.txt), and histories.csv starts with the provenance line ("#
+// GrainShear", the revision and the parameters' hash). --print-parameters
+// and --help must exit 0.
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -55,6 +61,8 @@ main()
 {
   GrainShearTests::initlog();
   std::filesystem::remove_all("must_not_exist");
+  std::filesystem::remove_all("setup_errors");
+  std::filesystem::remove_all("used_dir");
   check(
     "unknown_entry.prm",
     "subsection Output\n  set Directory = must_not_exist\n  set Histroy interval = 1\nend\n");
@@ -117,7 +125,44 @@ main()
                   << run("no_such_file.prm", message) << std::endl
                   << message;
   dealii::deallog << "output directory created: "
-                  << std::filesystem::exists("must_not_exist") << std::endl;
+                  << std::filesystem::exists("must_not_exist")
+                  << ", by setup errors: "
+                  << std::filesystem::exists("setup_errors") << std::endl;
+
+  // A used directory.
+  {
+    std::ofstream prm("short_run.prm");
+    prm << "subsection Output\n  set Directory = used_dir\n"
+           "  set Field format = none\n  set Progress interval = 0\n"
+           "  set Print timings = false\nend\n"
+           "subsection Solver\n  subsection Time stepping\n"
+           "    set End time = 0.0005\n  end\nend\n";
+  }
+  dealii::deallog << "short run: exit code " << run("short_run.prm", message)
+                  << std::endl;
+  const auto size = std::filesystem::file_size("used_dir/histories.csv");
+  std::ofstream("used_dir/fields_99999.0.vtu") << "stale";
+  std::ofstream("used_dir/notes.txt") << "mine";
+  dealii::deallog << "again: exit code " << run("short_run.prm", message)
+                  << std::endl
+                  << message;
+  dealii::deallog << "earlier histories kept: "
+                  << (std::filesystem::file_size("used_dir/histories.csv") ==
+                      size)
+                  << std::endl;
+  dealii::deallog << "with --overwrite: exit code "
+                  << run("--overwrite short_run.prm", message) << std::endl;
+  std::string first_line;
+  std::getline(std::ifstream("used_dir/histories.csv") >> std::ws, first_line);
+  dealii::deallog << "stale piece removed: "
+                  << !std::filesystem::exists("used_dir/fields_99999.0.vtu")
+                  << ", notes.txt kept: "
+                  << std::filesystem::exists("used_dir/notes.txt")
+                  << ", provenance line: "
+                  << (first_line.rfind("# GrainShear ", 0) == 0 &&
+                      first_line.find("revision") != std::string::npos &&
+                      first_line.find("hash 0x") != std::string::npos)
+                  << std::endl;
   dealii::deallog << "--print-parameters: exit code "
                   << run("--print-parameters", message) << std::endl;
   dealii::deallog << "--help: exit code " << run("--help", message)

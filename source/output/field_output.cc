@@ -2,7 +2,9 @@
 
 #include <deal.II/numerics/data_out.h>
 #include <grainshear/output/field_output.h>
+#include <grainshear/output/run_directory.h>
 
+#include <filesystem>
 #include <fstream>
 
 namespace GrainShear
@@ -55,6 +57,14 @@ namespace GrainShear
                         "four significant digits (for parameter sweeps and "
                         "the test suite); empty: none.",
                         Patterns::Anything());
+      prm.add_parameter("Overwrite",
+                        overwrite,
+                        "false: refuse to run into a Directory that holds an "
+                        "earlier run's output (histories.csv, the summary, "
+                        "parameters.prm, field files). true: remove those "
+                        "files first, so no stale field file or history row "
+                        "stays next to the new ones (other files are left).",
+                        Patterns::Bool());
       prm.leave_subsection();
     }
 
@@ -116,13 +126,33 @@ namespace GrainShear
       const std::string &dir  = parameters.directory;
       if (parameters.field_format == "vtu" || parameters.field_format == "both")
         {
-          const std::string pvtu = data_out.write_vtu_with_pvtu_record(
-            dir + "/", "fields", counter, comm, 5);
+          // Each piece, its record and the index written atomically (a
+          // killed run leaves no truncated file under a final name): the
+          // names of DataOut::write_vtu_with_pvtu_record.
+          const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+          const unsigned int digits  = Utilities::needed_digits(n_ranks - 1);
+          const std::string  stem =
+            "fields_" + Utilities::int_to_string(counter, 5);
+          const auto piece = [&](const unsigned int rank) {
+            return stem + "." + Utilities::int_to_string(rank, digits) + ".vtu";
+          };
+          write_atomically(dir + "/" + piece(Utilities::MPI::this_mpi_process(comm)),
+                           [&](std::ostream &out) { data_out.write_vtu(out); });
+          // The record names the pieces only once all of them are there.
+          MPI_Barrier(comm);
+          const std::string pvtu = stem + ".pvtu";
           pvd_records.emplace_back(1e6 * time, pvtu);
           if (root)
             {
-              std::ofstream pvd(dir + "/fields.pvd");
-              DataOutBase::write_pvd_record(pvd, pvd_records);
+              std::vector<std::string> pieces;
+              for (unsigned int r = 0; r < n_ranks; ++r)
+                pieces.push_back(piece(r));
+              write_atomically(dir + "/" + pvtu, [&](std::ostream &out) {
+                data_out.write_pvtu_record(out, pieces);
+              });
+              write_atomically(dir + "/fields.pvd", [&](std::ostream &out) {
+                DataOutBase::write_pvd_record(out, pvd_records);
+              });
             }
         }
       if (parameters.field_format == "hdf5" ||
@@ -134,10 +164,26 @@ namespace GrainShear
           data_out.write_filtered_data(filter);
           const std::string h5 =
             "fields_" + Utilities::int_to_string(counter, 5) + ".h5";
-          data_out.write_hdf5_parallel(filter, dir + "/" + h5, comm);
+          // Written under .part names, renamed once complete (collective
+          // writes: all ranks are done when the calls return).
+          data_out.write_hdf5_parallel(filter, dir + "/" + h5 + ".part", comm);
           xdmf_entries.push_back(
             data_out.create_xdmf_entry(filter, h5, 1e6 * time, comm));
-          data_out.write_xdmf_file(xdmf_entries, dir + "/fields.xdmf", comm);
+          data_out.write_xdmf_file(xdmf_entries,
+                                   dir + "/fields.xdmf.part",
+                                   comm);
+          if (root)
+            for (const std::string name : {h5, std::string("fields.xdmf")})
+              {
+                std::error_code error;
+                std::filesystem::rename(dir + "/" + name + ".part",
+                                        dir + "/" + name,
+                                        error);
+                if (error)
+                  throw OutputDirectoryError("Cannot rename " + dir + "/" +
+                                             name + ".part (" +
+                                             error.message() + ").");
+              }
         }
       ++counter;
     }

@@ -106,7 +106,8 @@ namespace GrainShear
     }
 
     HistoryWriter::HistoryWriter(const std::string &filename,
-                                 const MPI_Comm     comm)
+                                 const MPI_Comm     comm,
+                                 const std::string &provenance)
     {
       if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
         return;
@@ -114,6 +115,8 @@ namespace GrainShear
       AssertThrow(file,
                   dealii::ExcMessage("Cannot write the history file " +
                                      filename));
+      if (!provenance.empty())
+        file << "# " << provenance << '\n';
       const auto columns = history_columns();
       for (unsigned int i = 0; i < columns.size(); ++i)
         file << (i ? "," : "") << columns[i];

@@ -45,10 +45,6 @@ namespace GrainShear
       const auto        &stack   = run_parameters.stack;
       const auto        &loading = run_parameters.loading;
 
-      if (Utilities::MPI::this_mpi_process(comm) == 0)
-        std::filesystem::create_directories(run_parameters.output.directory);
-      MPI_Barrier(comm);
-
       const Geometry::StackMesh mesh =
         Geometry::make_stack_mesh(triangulation,
                                   stack,
@@ -1003,8 +999,16 @@ namespace GrainShear
       const unsigned int max_steps = run_parameters.time_stepping.max_steps ?
                                        run_parameters.time_stepping.max_steps :
                                        std::numeric_limits<unsigned int>::max();
+      // The driver has prepared the directory (Output::prepare_run_directory,
+      // after setup, so that a setup error writes nothing); a program that
+      // runs the loop itself gets it created here.
+      if (Utilities::MPI::this_mpi_process(comm) == 0)
+        std::filesystem::create_directories(out_prm.directory);
+      MPI_Barrier(comm);
       field_writer = std::make_unique<Output::FieldWriter>(out_prm, comm);
-      Output::HistoryWriter history(out_prm.directory + "/histories.csv", comm);
+      Output::HistoryWriter history(out_prm.directory + "/histories.csv",
+                                    comm,
+                                    out_prm.provenance);
       Output::Progress      progress(pcout.get_stream(),
                                 pcout.is_active() ?
                                        out_prm.progress_interval_s :

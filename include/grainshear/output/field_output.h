@@ -26,6 +26,13 @@ namespace GrainShear
       double      progress_interval_s = 10.;
       bool        print_timings       = true;
       std::string summary_file        = "summary.txt";
+      /// Whether a run may go into a directory that holds an earlier run's
+      /// output (whose files it then removes first).
+      bool overwrite = false;
+      /// Not a parameter: set by the driver, written as the first line of
+      /// histories.csv ("# " + provenance): code version and revision, the
+      /// parameter file and the hash of the parameters used.
+      std::string provenance;
 
       void
       declare(dealii::ParameterHandler &prm);

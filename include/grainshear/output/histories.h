@@ -103,7 +103,12 @@ namespace GrainShear
     class HistoryWriter
     {
     public:
-      HistoryWriter(const std::string &filename, const MPI_Comm comm);
+      /// Rank 0 opens @p filename; a non-empty @p provenance becomes the
+      /// first line, "# " + provenance (readers skip lines that start with
+      /// '#'), then the column names.
+      HistoryWriter(const std::string &filename,
+                    const MPI_Comm     comm,
+                    const std::string &provenance = "");
 
       void
       write(const HistoryRow &row);
