@@ -1,6 +1,8 @@
 #include <grainshear/materials/law_table.h>
 #include <grainshear/parameters/run_parameters.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -99,6 +101,45 @@ namespace GrainShear
       }
     } // namespace
 
+    namespace
+    {
+      /// Follow the include directives of @p filename (deal.II's
+      /// ParameterHandler opens them relative to the working directory):
+      /// an include cycle would recurse without end, a missing file is
+      /// named with the line that asks for it.
+      void
+      check_includes(const std::string &filename, std::vector<std::string> &chain)
+      {
+        namespace fs = std::filesystem;
+        std::error_code error;
+        const std::string canonical = fs::weakly_canonical(filename, error).string();
+        if (std::find(chain.begin(), chain.end(), canonical) != chain.end() ||
+            chain.size() > 32)
+          throw InputError("The parameter file <" + filename +
+                           "> includes itself (through " +
+                           std::to_string(chain.size()) + " include line(s)).");
+        chain.push_back(canonical);
+        std::ifstream in(filename);
+        std::string   line;
+        for (unsigned int n = 1; std::getline(in, line); ++n)
+          {
+            const auto first = line.find_first_not_of(" \t");
+            if (first == std::string::npos ||
+                line.compare(first, 8, "include ") != 0)
+              continue;
+            std::string name = line.substr(first + 8);
+            name.erase(0, name.find_first_not_of(" \t"));
+            name.erase(name.find_last_not_of(" \t\r") + 1);
+            if (!std::ifstream(name))
+              throw InputError("Line <" + std::to_string(n) + "> of file <" +
+                               filename + ">: cannot open the included file <" +
+                               name + ">.");
+            check_includes(name, chain);
+          }
+        chain.pop_back();
+      }
+    } // namespace
+
     void
     read_parameter_file(const std::string &filename,
                         ParameterHandler  &prm,
@@ -110,6 +151,8 @@ namespace GrainShear
           throw InputError("Cannot open the parameter file <" + filename +
                            ">.");
       }
+      std::vector<std::string> chain;
+      check_includes(filename, chain);
       run.declare(prm);
       parse_and_check([&]() { prm.parse_input(filename); }, prm, run);
     }
