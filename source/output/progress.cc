@@ -1,6 +1,8 @@
 #include <grainshear/output/progress.h>
 
 #include <iomanip>
+#include <sstream>
+#include <string>
 
 namespace GrainShear
 {
@@ -23,12 +25,42 @@ namespace GrainShear
         .count();
     }
 
+    namespace
+    {
+      /// A duration for people: seconds, minutes, hours or days.
+      std::string
+      readable(const double seconds)
+      {
+        std::ostringstream s;
+        s << std::fixed << std::setprecision(1);
+        if (seconds < 120)
+          s << seconds << " s";
+        else if (seconds < 7200)
+          s << seconds / 60 << " min";
+        else if (seconds < 2 * 86400)
+          s << seconds / 3600 << " h";
+        else
+          s << seconds / 86400 << " days";
+        return s.str();
+      }
+    } // namespace
+
     void
     Progress::update(const double time, const unsigned int step)
     {
       if (interval <= 0)
         return;
       const double wall = elapsed();
+      if (!estimated && time > 0 && (wall >= 1. || step >= 200))
+        {
+          estimated = true;
+          out << "Time to solution: " << step << " steps in "
+              << std::setprecision(3) << wall << " s ("
+              << 1e3 * wall / step << " ms per step); the whole run, about "
+              << std::fixed << std::setprecision(0) << step * end_time / time
+              << " steps, will take about " << readable(wall * end_time / time)
+              << std::defaultfloat << std::endl;
+        }
       if (wall - last_print < interval)
         return;
       last_print       = wall;

@@ -11,7 +11,10 @@ namespace GrainShear
     /**
      * A progress line at a wall-clock interval: simulated time, steps, wall
      * time and the estimated time left (from the mean wall time per
-     * simulated microsecond so far).
+     * simulated microsecond so far). Once, after a warm-up (1 s of wall
+     * time or 200 steps), the time to solution: the wall time per step and
+     * what the whole run will take, so that a user sees at once whether a
+     * run takes minutes or days (what limits Δt is printed at setup).
      */
     class Progress
     {
@@ -34,6 +37,7 @@ namespace GrainShear
       const double                                end_time;
       const std::chrono::steady_clock::time_point start;
       double                                      last_print = 0;
+      bool                                        estimated  = false;
     };
   } // namespace Output
 } // namespace GrainShear
