@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 
 namespace GrainShear
 {
@@ -223,6 +224,64 @@ namespace GrainShear
       return o;
     }
 
+    namespace
+    {
+      /// Constants a ceramic cannot have: the message names the parameter.
+      /// Bounds are ten times the largest of real solids (diamond: C11 =
+      /// 1080 GPa, 2200 W/(m K); osmium: 22600 kg/m^3), so that a typo in
+      /// the exponent is refused here, not found as an instability later.
+      void
+      check_ceramic(const CeramicParameters &c)
+      {
+        const auto within = [](const double x, const double high) {
+          return x > 0. && x <= high;
+        };
+        const auto text = [](const double x) {
+          std::ostringstream s;
+          s << x;
+          return s.str();
+        };
+        const std::string where = "Materials/Ceramic/";
+        AssertThrow(within(c.density, 2.3e5),
+                    ExcMessage(where + "Density = " + text(c.density) +
+                               " kg/m^3: must be in (0, 2.3e5]."));
+        AssertThrow(within(c.thermal_conductivity, 2.2e4),
+                    ExcMessage(where + "Thermal conductivity: must be in (0, "
+                                       "2.2e4] W/(m K)."));
+        AssertThrow(within(c.specific_heat, 1e5),
+                    ExcMessage(where + "Specific heat: must be in (0, 1e5] "
+                                       "J/(kg K)."));
+        if (c.model == "isotropic")
+          {
+            AssertThrow(within(c.youngs_modulus_GPa, 1.1e4),
+                        ExcMessage(where + "Young's modulus: must be in (0, "
+                                           "1.1e4] GPa."));
+            return;
+          }
+        for (const auto &[name, value] :
+             {std::make_pair("C11", c.C11_GPa),
+              std::make_pair("C33", c.C33_GPa),
+              std::make_pair("C44", c.C44_GPa)})
+          AssertThrow(within(value, 1.1e4),
+                      ExcMessage(where + name + " = " + text(value) +
+                                 " GPa: must be in (0, 1.1e4] GPa."));
+        for (const auto &[name, value] : {std::make_pair("C12", c.C12_GPa),
+                                          std::make_pair("C13", c.C13_GPa)})
+          AssertThrow(std::abs(value) <= 1.1e4,
+                      ExcMessage(where + name + ": must be within 1.1e4 GPa."));
+        // Transversely isotropic stiffness, positive definite (strain
+        // energy > 0 for every strain): C11 > |C12|, C44 > 0 and
+        // (C11 + C12) C33 > 2 C13^2.
+        AssertThrow(c.C11_GPa > std::abs(c.C12_GPa) &&
+                      (c.C11_GPa + c.C12_GPa) * c.C33_GPa >
+                        2. * c.C13_GPa * c.C13_GPa,
+                    ExcMessage(where + "C11, C12, C13, C33: the stiffness is "
+                                       "not positive definite (it needs C11 > "
+                                       "|C12| and (C11 + C12) C33 > 2 C13^2): "
+                                       "some strain would release energy."));
+      }
+    } // namespace
+
     LawTable::LawTable(const SteelParameters   &steel,
                        const CeramicParameters &ceramic)
       : ceramic(ceramic)
@@ -243,6 +302,7 @@ namespace GrainShear
       , steel_kinematics(steel.kinematics == "full" ? Kinematics::full :
                                                       Kinematics::f_bar)
     {
+      check_ceramic(ceramic);
       if (steel.model == "thermo-viscoplastic")
         {
           J2Thermoviscoplastic::Parameters p;
