@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -557,8 +558,11 @@ namespace GrainShear
 
       char name[32];
       std::snprintf(name, sizeof(name), "cohesive-%05u.vtu", output_number);
-      std::ofstream out(directory + "/" + name);
-      AssertThrow(out, ExcMessage("Cannot write " + directory + "/" + name));
+      // Written under .part, renamed when complete: a killed run leaves no
+      // truncated file under the final name (as the field files).
+      const std::string path = directory + "/" + name;
+      std::ofstream     out(path + ".part");
+      AssertThrow(out, ExcMessage("Cannot write " + path + ".part"));
       out << std::setprecision(10);
       const unsigned int n = rows.size();
       out << "<?xml version=\"1.0\"?>\n"
@@ -634,6 +638,8 @@ namespace GrainShear
       });
       out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
       out.close();
+      AssertThrow(out, ExcMessage("Cannot write " + path + ".part"));
+      std::filesystem::rename(path + ".part", path);
 
       // The PVD index of every file written so far (a rewrite replaces).
       auto it = std::find_if(pvd_entries.begin(),
@@ -643,7 +649,8 @@ namespace GrainShear
         it->first = time;
       else
         pvd_entries.emplace_back(time, name);
-      std::ofstream pvd(directory + "/cohesive.pvd");
+      const std::string index = directory + "/cohesive.pvd";
+      std::ofstream     pvd(index + ".part");
       pvd << std::setprecision(12)
           << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" "
              "version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
@@ -651,6 +658,9 @@ namespace GrainShear
         pvd << "<DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\""
             << file << "\"/>\n";
       pvd << "</Collection>\n</VTKFile>\n";
+      pvd.close();
+      AssertThrow(pvd, ExcMessage("Cannot write " + index + ".part"));
+      std::filesystem::rename(index + ".part", index);
     }
   } // namespace Physics
 } // namespace GrainShear
