@@ -2,6 +2,7 @@
 
 #include <grainshear/output/run_directory.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -87,7 +88,8 @@ namespace GrainShear
                       fs::path(named).filename().string() + " and " +
                       std::to_string(earlier.size() - 1) +
                       " more of its files). Choose another directory, or set "
-                      "Output/Overwrite = true to replace that run.";
+                      "Output/Overwrite = true (or run grainshear "
+                      "--overwrite) to replace that run.";
           for (const auto &file : earlier)
             if (problem.empty() && !fs::remove(file, error))
               problem = "Output/Directory = " + dir + ": cannot remove " +

@@ -222,8 +222,11 @@ namespace GrainShear
      *     made, removed by a velocity impulse that at most stops the
      *     approach, and the part that was there at the step's start
      *     (g0 = g − Δt ġ < 0: a contact released earlier, a facet switch,
-     *     tolerance), removed by a position-only shift (Cirak & West 2005,
-     *     decomposition contact response): the relative normal velocity
+     *     tolerance; g0 follows the step's position-only shifts), removed
+     *     by a position-only shift (Cirak & West 2005, decomposition
+     *     contact response), or kept with position_correction = false
+     *     (crack faces; the impulse then at most stops the approach): the
+     *     relative normal velocity
      *     after the impulse is −max(g0, 0)/Δt ≤ 0, so a frictionless
      *     impulse never does positive work and never raises the kinetic
      *     energy;
