@@ -6,9 +6,11 @@
 
 #include <grainshear/output/run_directory.h>
 #include <grainshear/parameters/run_parameters.h>
+#include <grainshear/solver/checkpoint.h>
 #include <grainshear/solver/time_loop.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -23,6 +25,10 @@ namespace
       << "Usage: grainshear [--overwrite] FILE.prm\n"
          "         --overwrite: replace an earlier run in Output/Directory\n"
          "         (the same as Output/Overwrite = true)\n"
+         "       grainshear --resume DIR  continue the run in DIR from its\n"
+         "                                newest checkpoint (Output/Checkpoint\n"
+         "                                interval), with DIR/parameters.prm,\n"
+         "                                on any number of MPI ranks\n"
          "       grainshear --print-parameters   every parameter, its default and\n"
          "                                       documentation, as a parameter file\n"
          "       grainshear --help               this text and the parameters\n"
@@ -66,14 +72,35 @@ main(int argc, char **argv)
   const MPI_Comm                           comm = MPI_COMM_WORLD;
   const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
 
-  // grainshear [--overwrite] FILE.prm | --print-parameters | --help
+  // grainshear [--overwrite] FILE.prm | --resume DIR | --print-parameters
+  // | --help
   const bool overwrite = argc == 3 && std::string(argv[1]) == "--overwrite";
-  if (overwrite)
+  const bool resume    = argc == 3 && std::string(argv[1]) == "--resume";
+  std::string resume_directory;
+  if (overwrite || resume)
     {
       --argc;
       ++argv;
     }
-  const std::string arg = argc > 1 ? argv[1] : "";
+  if (resume)
+    {
+      // The run's own parameters; its directory wherever it is now.
+      resume_directory = argv[1];
+      while (resume_directory.size() > 1 && resume_directory.back() == '/')
+        resume_directory.pop_back();
+      if (!std::filesystem::is_regular_file(resume_directory +
+                                            "/parameters.prm"))
+        {
+          if (root)
+            std::cerr << "grainshear: --resume " << resume_directory
+                      << ": no parameters.prm there (not the output "
+                         "directory of a run)."
+                      << std::endl;
+          return 2;
+        }
+    }
+  const std::string arg =
+    resume ? resume_directory + "/parameters.prm" : (argc > 1 ? argv[1] : "");
   if (argc != 2 || arg == "--help" || arg == "-h")
     {
       if (root)
@@ -110,6 +137,8 @@ main(int argc, char **argv)
 
   run.output.overwrite = run.output.overwrite || overwrite;
   run.output.provenance = provenance(arg, prm);
+  if (resume)
+    run.output.directory = resume_directory;
 
   try
     {
@@ -132,17 +161,47 @@ main(int argc, char **argv)
                       << GrainShear::Parameters::user_message(e) << std::endl;
           return 2;
         }
+      // A resumed run continues in its directory from its newest
+      // checkpoint.
+      if (resume)
+        {
+          std::string checkpoint =
+            root ? GrainShear::Solver::latest_checkpoint(resume_directory) : "";
+          checkpoint = dealii::Utilities::MPI::broadcast(comm, checkpoint, 0);
+          try
+            {
+              if (checkpoint.empty())
+                throw GrainShear::Physics::CheckpointError(
+                  "no checkpoint in " + resume_directory +
+                  " (the run had Output/Checkpoint interval = 0, or was "
+                  "stopped before its first checkpoint)");
+              simulation.resume(checkpoint);
+            }
+          catch (const GrainShear::Physics::CheckpointError &e)
+            {
+              simulation.disable_timing_output();
+              if (root)
+                std::cerr << "grainshear: cannot resume: " << e.what() << "."
+                          << std::endl;
+              return 2;
+            }
+        }
       // Nothing is written before the input has passed setup: then the
       // directory is checked (a used one is refused unless Output/
       // Overwrite), on every rank alike.
       try
         {
-          GrainShear::Output::prepare_run_directory(run.output, comm);
-          if (root)
-            GrainShear::Output::write_atomically(
-              run.output.directory + "/parameters.prm", [&](std::ostream &out) {
-                prm.print_parameters(out, dealii::ParameterHandler::ShortPRM);
-              });
+          if (!resume)
+            {
+              GrainShear::Output::prepare_run_directory(run.output, comm);
+              if (root)
+                GrainShear::Output::write_atomically(
+                  run.output.directory + "/parameters.prm",
+                  [&](std::ostream &out) {
+                    prm.print_parameters(out,
+                                         dealii::ParameterHandler::ShortPRM);
+                  });
+            }
         }
       catch (const GrainShear::Output::OutputDirectoryError &e)
         {

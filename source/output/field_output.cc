@@ -2,6 +2,12 @@
 
 #include <deal.II/numerics/data_out.h>
 #include <grainshear/output/field_output.h>
+
+#include <boost/archive/binary_iarchive.hpp>
+#include <boost/archive/binary_oarchive.hpp>
+#include <boost/serialization/vector.hpp>
+
+#include <sstream>
 #include <grainshear/output/run_directory.h>
 
 #include <filesystem>
@@ -65,6 +71,20 @@ namespace GrainShear
                         "files first, so no stale field file or history row "
                         "stays next to the new ones (other files are left).",
                         Patterns::Bool());
+      prm.add_parameter("Checkpoint interval",
+                        checkpoint_interval_us,
+                        "Simulated time between checkpoints (µs): the whole "
+                        "state, written into Directory/checkpoint-STEP/ (the "
+                        "last two are kept), from which grainshear --resume "
+                        "Directory continues the run, also on another number "
+                        "of MPI ranks; 0: none.",
+                        Patterns::Double(0.));
+      prm.add_parameter("Checkpoint wall interval",
+                        checkpoint_wall_interval_min,
+                        "Wall-clock time between checkpoints (minutes), for "
+                        "runs on machines that may be stopped; 0: none. With "
+                        "both intervals set, either one triggers a checkpoint.",
+                        Patterns::Double(0.));
       prm.leave_subsection();
     }
 
@@ -186,6 +206,27 @@ namespace GrainShear
               }
         }
       ++counter;
+    }
+
+    void
+    FieldWriter::save_state(Physics::StateRecords &records) const
+    {
+      records.put_value("field outputs", counter);
+      records.put_file_list("pvd", pvd_records);
+      std::ostringstream                   bytes;
+      boost::archive::binary_oarchive      archive(bytes);
+      archive << xdmf_entries;
+      records.put_value("xdmf", bytes.str());
+    }
+
+    void
+    FieldWriter::load_state(const Physics::StateRecords &records)
+    {
+      counter     = records.get_value<unsigned int>("field outputs");
+      pvd_records = records.get_file_list("pvd");
+      std::istringstream              bytes(records.get_text("xdmf"));
+      boost::archive::binary_iarchive archive(bytes);
+      archive >> xdmf_entries;
     }
   } // namespace Output
 } // namespace GrainShear

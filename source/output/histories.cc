@@ -3,7 +3,9 @@
 
 #include <grainshear/output/histories.h>
 
+#include <filesystem>
 #include <iomanip>
+#include <sstream>
 
 namespace GrainShear
 {
@@ -115,12 +117,46 @@ namespace GrainShear
       AssertThrow(file,
                   dealii::ExcMessage("Cannot write the history file " +
                                      filename));
+      std::string header;
       if (!provenance.empty())
-        file << "# " << provenance << '\n';
+        header = "# " + provenance + '\n';
       const auto columns = history_columns();
       for (unsigned int i = 0; i < columns.size(); ++i)
-        file << (i ? "," : "") << columns[i];
-      file << '\n' << std::flush;
+        header += (i ? "," : "") + columns[i];
+      put(header + '\n');
+    }
+
+    HistoryWriter::HistoryWriter(const std::string  &filename,
+                                 const MPI_Comm      comm,
+                                 const std::uint64_t offset)
+    {
+      if (dealii::Utilities::MPI::this_mpi_process(comm) != 0)
+        return;
+      std::error_code error;
+      const auto size = std::filesystem::file_size(filename, error);
+      AssertThrow(!error && size >= offset,
+                  dealii::ExcMessage("The history file " + filename +
+                                     " is shorter than when the checkpoint "
+                                     "was written: cannot resume into it."));
+      std::filesystem::resize_file(filename, offset, error);
+      AssertThrow(!error,
+                  dealii::ExcMessage("Cannot cut the history file " + filename +
+                                     " back to the checkpoint (" +
+                                     error.message() + ")."));
+      file.open(filename, std::ios::app);
+      AssertThrow(file,
+                  dealii::ExcMessage("Cannot write the history file " +
+                                     filename));
+      bytes = offset;
+    }
+
+    std::uint64_t
+    HistoryWriter::offset()
+    {
+      if (!file.is_open())
+        return 0;
+      file.flush();
+      return bytes;
     }
 
     void
@@ -128,11 +164,20 @@ namespace GrainShear
     {
       if (!file.is_open())
         return;
-      const auto values = history_values(row);
-      file << std::setprecision(10);
+      const auto         values = history_values(row);
+      std::ostringstream line;
+      line << std::setprecision(10);
       for (unsigned int i = 0; i < values.size(); ++i)
-        file << (i ? "," : "") << values[i];
-      file << '\n' << std::flush;
+        line << (i ? "," : "") << values[i];
+      line << '\n';
+      put(line.str());
+    }
+
+    void
+    HistoryWriter::put(const std::string &text)
+    {
+      file << text << std::flush;
+      bytes += text.size();
     }
   } // namespace Output
 } // namespace GrainShear

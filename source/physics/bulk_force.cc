@@ -532,5 +532,53 @@ namespace GrainShear
                                JxW.size() +
                                state_old.size() + state_new.size());
     }
+
+    void
+    BulkForce::save_state(const DofTables &dofs, StateRecords &records) const
+    {
+      std::vector<double> values;
+      for (const Block &block : blocks)
+        for (unsigned int k = block.begin; k < block.end; ++k)
+          {
+            const std::size_t s0 =
+              block.state_begin + std::size_t(k - block.begin) * n_q * block.n_state;
+            values.assign(state_old.begin() + s0,
+                          state_old.begin() + s0 + n_q * block.n_state);
+            for (const auto *field :
+                 {&plastic_strain, &plastic_strain_rate, &plastic_work_rate})
+              values.insert(values.end(),
+                            field->begin() + std::size_t(k) * n_q,
+                            field->begin() + std::size_t(k + 1) * n_q);
+            records.put(StateRecords::cell_key(
+                          dofs.active_cells[cell_of_kernel[k]]->id()),
+                        values);
+          }
+    }
+
+    void
+    BulkForce::load_state(const DofTables &dofs, const StateRecords &records)
+    {
+      for (const Block &block : blocks)
+        for (unsigned int k = block.begin; k < block.end; ++k)
+          {
+            const std::size_t s0 =
+              block.state_begin + std::size_t(k - block.begin) * n_q * block.n_state;
+            const std::size_t n_state = n_q * block.n_state;
+            const auto       &values  = records.get(
+              StateRecords::cell_key(dofs.active_cells[cell_of_kernel[k]]->id()),
+              n_state + 3 * n_q);
+            std::copy(values.begin(), values.begin() + n_state,
+                      state_old.begin() + s0);
+            std::copy(values.begin(), values.begin() + n_state,
+                      state_new.begin() + s0);
+            auto from = values.begin() + n_state;
+            for (auto *field :
+                 {&plastic_strain, &plastic_strain_rate, &plastic_work_rate})
+              {
+                std::copy(from, from + n_q, field->begin() + std::size_t(k) * n_q);
+                from += n_q;
+              }
+          }
+    }
   } // namespace Physics
 } // namespace GrainShear

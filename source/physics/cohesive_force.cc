@@ -391,6 +391,39 @@ namespace GrainShear
           }
     }
 
+    void
+    CohesiveForce::save_state(StateRecords &records) const
+    {
+      std::vector<double> values;
+      for (unsigned int q = 0; q < state_old.size(); ++q)
+        {
+          values.assign(1, q < reported.size() ? reported[q] : 0);
+          StateRecords::append(values, state_old[q]);
+          records.put(StateRecords::point_key(facets[q / 2].facet_id, q % 2),
+                      values);
+        }
+      records.put_file_list("crack pattern files", pvd_entries);
+    }
+
+    void
+    CohesiveForce::load_state(const StateRecords &records)
+    {
+      using State = Materials::CohesiveTriangular::State;
+      reported.assign(state_old.size(), 0);
+      for (unsigned int q = 0; q < state_old.size(); ++q)
+        {
+          const double *from =
+            records
+              .get(StateRecords::point_key(facets[q / 2].facet_id, q % 2),
+                   1 + StateRecords::n_doubles<State>())
+              .data();
+          reported[q]  = *from++ > 0;
+          state_old[q] = StateRecords::extract<State>(from);
+          state_new[q] = state_old[q];
+        }
+      pvd_entries = records.get_file_list("crack pattern files");
+    }
+
     CohesiveForce::StiffnessLimit
     CohesiveForce::stiffness_limit(const VectorType &mass,
                                    const double      element_size,

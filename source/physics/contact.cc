@@ -31,6 +31,28 @@ namespace GrainShear
     } // namespace
 
     void
+    ContactAccount::save(StateRecords &records) const
+    {
+      records.put_value("work", work);
+      records.put_value("step work", step_work);
+      records.put_value("loss", loss);
+      records.put_sum("owned loss", owned_loss);
+      records.put_value("last projection loss", last_projection_loss);
+      records.put_value("unconverged steps", unconverged_steps);
+    }
+
+    void
+    ContactAccount::load(const StateRecords &records)
+    {
+      work                 = records.get_value<double>("work");
+      step_work            = records.get_value<double>("step work");
+      loss                 = records.get_value<double>("loss");
+      owned_loss           = records.get_sum("owned loss");
+      last_projection_loss = records.get_value<double>("last projection loss");
+      unconverged_steps    = records.get_value<unsigned int>("unconverged steps");
+    }
+
+    void
     ContactParameters::declare(ParameterHandler &prm)
     {
       prm.enter_subsection("Physics");

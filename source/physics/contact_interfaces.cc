@@ -461,12 +461,7 @@ namespace GrainShear
       kernel_result       = ContactResult();
       if (kernel_active)
         kernel.reinit(parameters, kernel_surfaces, pairs, period, kernel_result);
-      accumulated_work       = 0.;
-      step_work              = 0.;
-      accumulated_loss       = 0.;
-      accumulated_owned_loss = 0.;
-      last_projection_loss   = 0.;
-      unconverged_steps      = 0;
+      account = ContactAccount();
     }
 
     double
@@ -475,7 +470,7 @@ namespace GrainShear
                                const VectorType &f,
                                const double      dt)
     {
-      step_work = 0.;
+      account.step_work = 0.;
       u.update_ghost_values();
       v.update_ghost_values();
       if (!kernel_active)
@@ -487,7 +482,7 @@ namespace GrainShear
                       dt},
                      kernel_result);
       if (!kernel_result.converged)
-        ++unconverged_steps;
+        ++account.unconverged_steps;
 
       // Every rank applies the same increments to all its local entries
       // (owned and ghost): the ghosts stay equal to their owners' values.
@@ -510,19 +505,19 @@ namespace GrainShear
               double &vy = v.local_element(iy);
               vx += dv[0];
               vy += dv[1];
-              step_work += member_mass[j] * (vx * dv[0] + vy * dv[1]);
-              accumulated_loss += 0.5 * member_mass[j] * dv.norm_square();
+              account.step_work += member_mass[j] * (vx * dv[0] + vy * dv[1]);
+              account.loss += 0.5 * member_mass[j] * dv.norm_square();
               if (ix < f.locally_owned_size())
-                accumulated_owned_loss +=
+                account.owned_loss +=
                   f.local_element(ix) * (0.5 * dt * dv[0] + ds[0]);
               if (iy < f.locally_owned_size())
-                accumulated_owned_loss +=
+                account.owned_loss +=
                   f.local_element(iy) * (0.5 * dt * dv[1] + ds[1]);
               u.local_element(ix) += dt * dv[0] + ds[0];
               u.local_element(iy) += dt * dv[1] + ds[1];
             }
         }
-      accumulated_work += step_work;
+      account.work += account.step_work;
       return kernel_result.max_penetration;
     }
 
@@ -566,7 +561,7 @@ namespace GrainShear
       // projection; ~0 for its normal part, which stops the approach), and
       // loss ½ m |Δv|²; work − loss is the change of kinetic energy.
       double      work = 0.;
-      last_projection_loss = 0.;
+      account.last_projection_loss = 0.;
       const auto &ids  = kernel_result.node_ids;
       for (unsigned int l = 0; l < ids.size(); ++l)
         {
@@ -581,12 +576,12 @@ namespace GrainShear
               vx += dv[0];
               vy += dv[1];
               work += member_mass[j] * (vx * dv[0] + vy * dv[1]);
-              accumulated_loss += 0.5 * member_mass[j] * dv.norm_square();
-              last_projection_loss += 0.5 * member_mass[j] * dv.norm_square();
+              account.loss += 0.5 * member_mass[j] * dv.norm_square();
+              account.last_projection_loss += 0.5 * member_mass[j] * dv.norm_square();
             }
         }
-      step_work += work;
-      accumulated_work += work;
+      account.step_work += work;
+      account.work += work;
     }
 
     double
@@ -595,9 +590,9 @@ namespace GrainShear
       // The last projection's ½ m |Δv|² is the reversible ⅛ Δt² f²/m of the
       // nodes pressed now (doc/contact_kernel.md, "Energy"): the next step's
       // correction gives it back; what is left is lost.
-      return accumulated_loss - last_projection_loss +
-             Utilities::MPI::sum(accumulated_owned_loss, comm) -
-             accumulated_work;
+      return account.loss - account.last_projection_loss +
+             Utilities::MPI::sum(account.owned_loss, comm) -
+             account.work;
     }
 
     void

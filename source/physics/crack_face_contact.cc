@@ -240,11 +240,7 @@ namespace GrainShear
       surfaces.clear();
       active                 = false;
       kernel_result          = ContactResult();
-      accumulated_work       = 0.;
-      accumulated_loss       = 0.;
-      accumulated_owned_loss = 0.;
-      last_projection_loss   = 0.;
-      unconverged_steps      = 0;
+      account = ContactAccount();
     }
 
     void
@@ -363,6 +359,38 @@ namespace GrainShear
       receive_buffer.assign(4 * gather_nodes.size(), 0.);
     }
 
+    void
+    CrackFaceContact::save_state(StateRecords &records) const
+    {
+      std::vector<std::uint64_t> failed;
+      for (std::size_t j = 0; j < facet_id.size(); ++j)
+        if (failed_facet[j])
+          failed.push_back(facet_id[j]);
+      records.put_value("failed facets", failed);
+      account.save(records);
+    }
+
+    void
+    CrackFaceContact::load_state(const StateRecords &records)
+    {
+      failed_facet.assign(facet_id.size(), false);
+      n_failed = 0;
+      for (const std::uint64_t id :
+           records.get_values<std::uint64_t>("failed facets"))
+        {
+          const auto it = std::lower_bound(facet_id.begin(), facet_id.end(), id);
+          if (it == facet_id.end() || *it != id)
+            throw CheckpointError("the checkpoint's crack faces name facet " +
+                                  std::to_string(id) +
+                                  ", which this mesh does not have");
+          failed_facet[it - facet_id.begin()] = true;
+          ++n_failed;
+        }
+      if (n_failed > 0)
+        rebuild();
+      account.load(records);
+    }
+
     double
     CrackFaceContact::correct(VectorType                       &u,
                               VectorType                       &v,
@@ -405,7 +433,7 @@ namespace GrainShear
                       dt},
                      kernel_result);
       if (!kernel_result.converged)
-        ++unconverged_steps;
+        ++account.unconverged_steps;
 
       // The same increments on every rank, on its owned and ghost entries;
       // the energy terms as ContactInterfaces::correct().
@@ -418,15 +446,15 @@ namespace GrainShear
             continue;
           const unsigned int k = ids[l];
           const double       m = node_mass[k];
-          accumulated_work += m * ((velocity[k] + dv) * dv);
-          accumulated_loss += 0.5 * m * dv.norm_square();
+          account.work += m * ((velocity[k] + dv) * dv);
+          account.loss += 0.5 * m * dv.norm_square();
           for (unsigned int c = 0; c < 2; ++c)
             {
               const int i = c == 0 ? local_x[k] : local_y[k];
               if (i < 0)
                 continue;
               if (owned[k])
-                accumulated_owned_loss +=
+                account.owned_loss +=
                   f.local_element(i) * (0.5 * dt * dv[c] + ds[c]);
               v.local_element(i) += dv[c];
               u.local_element(i) += dt * dv[c] + ds[c];
@@ -483,7 +511,7 @@ namespace GrainShear
       // As ContactInterfaces::project_velocities(): work m Δv · v', loss
       // ½ m |Δv|², on every local entry; the last projection's loss is the
       // reversible part of the nodes pressed now.
-      last_projection_loss = 0.;
+      account.last_projection_loss = 0.;
       const auto &ids = kernel_result.node_ids;
       for (unsigned int l = 0; l < ids.size(); ++l)
         {
@@ -492,9 +520,9 @@ namespace GrainShear
             continue;
           const unsigned int k = ids[l];
           const double       m = node_mass[k];
-          accumulated_work += m * ((velocity[k] + dv) * dv);
-          accumulated_loss += 0.5 * m * dv.norm_square();
-          last_projection_loss += 0.5 * m * dv.norm_square();
+          account.work += m * ((velocity[k] + dv) * dv);
+          account.loss += 0.5 * m * dv.norm_square();
+          account.last_projection_loss += 0.5 * m * dv.norm_square();
           for (unsigned int c = 0; c < 2; ++c)
             {
               const int i = c == 0 ? local_x[k] : local_y[k];
@@ -509,9 +537,9 @@ namespace GrainShear
     {
       // As ContactInterfaces::loss(): the energy removed, L − W, less the
       // reversible part of the nodes pressed now.
-      return accumulated_loss - last_projection_loss +
-             Utilities::MPI::sum(accumulated_owned_loss, comm) -
-             accumulated_work;
+      return account.loss - account.last_projection_loss +
+             Utilities::MPI::sum(account.owned_loss, comm) -
+             account.work;
     }
 
     std::string

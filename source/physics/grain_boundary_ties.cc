@@ -439,6 +439,48 @@ namespace GrainShear
     }
 
     void
+    GrainBoundaryTies::save_state(StateRecords &records) const
+    {
+      std::vector<double> values;
+      for (unsigned int q = 0; q < points.size(); ++q)
+        {
+          const Point &p = points[q];
+          values.assign(1, q < reported.size() ? reported[q] : 0);
+          for (const unsigned int node : p.node)
+            values.insert(values.end(),
+                          members[node].tie_force,
+                          members[node].tie_force + 2);
+          StateRecords::append(values, state_old[q]);
+          records.put(StateRecords::point_key(facets[p.facet].facet_id, p.e),
+                      values);
+        }
+      records.put_sum("retie dissipation", retie_dissipation);
+    }
+
+    void
+    GrainBoundaryTies::load_state(const StateRecords &records)
+    {
+      using State = CohesiveExtrinsic::State;
+      reported.assign(points.size(), 0);
+      for (unsigned int q = 0; q < points.size(); ++q)
+        {
+          const Point  &p    = points[q];
+          const double *from =
+            records
+              .get(StateRecords::point_key(facets[p.facet].facet_id, p.e),
+                   5 + StateRecords::n_doubles<State>())
+              .data();
+          reported[q] = *from++ > 0;
+          for (const unsigned int node : p.node)
+            for (unsigned int c = 0; c < 2; ++c)
+              members[node].tie_force[c] = *from++;
+          state_old[q] = StateRecords::extract<State>(from);
+          state_new[q] = state_old[q];
+        }
+      retie_dissipation = records.get_sum("retie dissipation");
+    }
+
+    void
     GrainBoundaryTies::tie_velocities(VectorType  &v,
                                       VectorType  *u,
                                       const double dt,

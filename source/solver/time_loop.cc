@@ -6,12 +6,14 @@
 #include <grainshear/output/progress.h>
 #include <grainshear/output/run_summary.h>
 #include <grainshear/physics/lumped_mass.h>
+#include <grainshear/solver/checkpoint.h>
 #include <grainshear/solver/time_loop.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 
@@ -1006,18 +1008,31 @@ namespace GrainShear
         std::filesystem::create_directories(out_prm.directory);
       MPI_Barrier(comm);
       field_writer = std::make_unique<Output::FieldWriter>(out_prm, comm);
-      Output::HistoryWriter history(out_prm.directory + "/histories.csv",
-                                    comm,
-                                    out_prm.provenance);
+      if (resumed_field_state)
+        field_writer->load_state(*resumed_field_state);
+      const std::string history_file = out_prm.directory + "/histories.csv";
+      Output::HistoryWriter history =
+        resumed ?
+          Output::HistoryWriter(history_file, comm, resumed_history_offset) :
+          Output::HistoryWriter(history_file, comm, out_prm.provenance);
       Output::Progress      progress(pcout.get_stream(),
                                 pcout.is_active() ?
                                        out_prm.progress_interval_s :
                                        0.,
                                 end_time);
 
-      const double history_dt   = 1e-6 * out_prm.history_interval_us;
-      const double field_dt     = 1e-6 * out_prm.field_interval_us;
-      double       next_history = 0, next_field = 0, last_field = -1;
+      const double history_dt    = 1e-6 * out_prm.history_interval_us;
+      const double field_dt      = 1e-6 * out_prm.field_interval_us;
+      const double checkpoint_dt = 1e-6 * out_prm.checkpoint_interval_us;
+      const double checkpoint_wall_s = 60. * out_prm.checkpoint_wall_interval_min;
+      if (!resumed)
+        {
+          next_history    = 0;
+          next_field      = 0;
+          last_field      = -1;
+          next_checkpoint = checkpoint_dt;
+        }
+      Timer      since_checkpoint; // wall time, rank 0 decides
       const double eps = 1e-3 * stable_step.dt;
       const unsigned int step_interval =
         run_parameters.time_stepping.stable_step_interval;
@@ -1025,14 +1040,22 @@ namespace GrainShear
           Utilities::MPI::this_mpi_process(comm) == 0)
         {
           contact_log = std::make_unique<std::ofstream>(
-            out_prm.directory + "/contact_log.csv");
-          *contact_log << Physics::ContactInterfaces::log_header << '\n'
-                       << std::setprecision(8);
+            out_prm.directory + "/contact_log.csv",
+            resumed ? std::ios::app : std::ios::trunc);
+          if (!resumed)
+            *contact_log << Physics::ContactInterfaces::log_header << '\n';
+          *contact_log << std::setprecision(8);
         }
 
-      pcout << "Running to t = " << 1e6 * end_time << " us (about "
-            << static_cast<unsigned long>(std::ceil(end_time / stable_step.dt))
-            << " steps)" << std::endl;
+      if (resumed)
+        pcout << "Continuing to t = " << 1e6 * end_time << " us (about "
+              << static_cast<unsigned long>(
+                   std::ceil((end_time - current_time) / stable_step.dt))
+              << " more steps)" << std::endl;
+      else
+        pcout << "Running to t = " << 1e6 * end_time << " us (about "
+              << static_cast<unsigned long>(std::ceil(end_time / stable_step.dt))
+              << " steps)" << std::endl;
       // A run that stops unstable leaves its summary too, saying why.
       try
         {
@@ -1056,6 +1079,22 @@ namespace GrainShear
                 }
               if (current_time >= end_time - eps || step >= max_steps)
                 break;
+              // Checkpoints between steps, after the outputs of the state.
+              bool checkpoint_now =
+                checkpoint_dt > 0 && current_time >= next_checkpoint - eps;
+              if (checkpoint_wall_s > 0 && step % 20 == 0)
+                checkpoint_now =
+                  Utilities::MPI::logical_or(
+                    since_checkpoint.wall_time() >= checkpoint_wall_s, comm) ||
+                  checkpoint_now;
+              if (checkpoint_now)
+                {
+                  // (The next time first: a resumed run goes on from here.)
+                  while (checkpoint_dt > 0 && next_checkpoint <= current_time + eps)
+                    next_checkpoint += checkpoint_dt;
+                  write_checkpoint(history.offset());
+                  since_checkpoint.restart();
+                }
               advance();
               progress.update(current_time, step);
               if (step_interval > 0 && step % step_interval == 0)
@@ -1081,6 +1120,206 @@ namespace GrainShear
       pcout << "Done: t = " << 1e6 * current_time << " us after " << step
             << " steps in " << std::setprecision(3) << progress.elapsed()
             << " s wall" << std::endl;
+    }
+
+    namespace
+    {
+      /// The local sums of the last force evaluation and the works
+      /// accumulated over owned DoFs, by name (checkpoints).
+      template <typename Sums>
+      void
+      for_each_sum(Sums &sums, const std::function<void(const char *, double &)> &f)
+      {
+        f("grain boundaries: stored energy", sums.stored_energy);
+        f("grain boundaries: dissipated energy", sums.dissipated_energy);
+        f("grain boundaries: friction work", sums.friction_work);
+        f("grain boundaries: softening length", sums.softening_length);
+        f("grain boundaries: failed length", sums.failed_length);
+        double softening = sums.n_softening, failed = sums.n_failed;
+        f("grain boundaries: softening facets", softening);
+        f("grain boundaries: failed facets", failed);
+        sums.n_softening = std::lround(softening);
+        sums.n_failed    = std::lround(failed);
+      }
+    } // namespace
+
+    void
+    TimeLoop::write_checkpoint(const std::uint64_t history_offset)
+    {
+      TimerOutput::Scope scope(timer, "Output - checkpoints");
+      std::vector<Physics::StateRecords> sections(8);
+      auto &solver = sections[0];
+      solver.name  = "solver";
+      solver.put_value("cells", triangulation.n_global_active_cells());
+      solver.put_value("displacement dofs", dofs.dof_handler.n_dofs());
+      solver.put_value("time", current_time);
+      solver.put_value("step", step);
+      solver.put_value("stable step", stable_step);
+      solver.put_value("initial time step", initial_time_step);
+      solver.put_value("reported time step", reported_time_step);
+      solver.put_value("initial energy", initial_energy);
+      solver.put_value("largest crack-face depth", largest_crack_face_depth);
+      solver.put_value("next history", next_history);
+      solver.put_value("next field", next_field);
+      solver.put_value("last field", last_field);
+      solver.put_value("next checkpoint", next_checkpoint);
+      solver.put_value("field outputs", field_outputs);
+      solver.put_value("history offset", history_offset);
+      solver.put_value("history rows", history_rows);
+      solver.put_sum("boundary work", boundary_work);
+      solver.put_sum("boundary power", boundary_power);
+      solver.put_sum("plastic work", plastic_work);
+      solver.put_sum("plastic power", plastic_power);
+      solver.put_sum("stored energy", stored_energy);
+      solver.put_sum("half-kick energy", half_kick_energy);
+      Physics::CohesiveForce::Sums sums = cohesive_sums;
+      for_each_sum(sums, [&](const char *name, double &value) {
+        solver.put_sum(name, value);
+      });
+
+      // Nodal fields per cell, every DoF of the cell (ghosts made current
+      // in copies: the run's own ghost entries stay as they are).
+      auto &nodes = sections[1];
+      nodes.name  = "nodes";
+      {
+        std::vector<VectorType> fields = {u, v, f, temperature, heat_power};
+        for (auto &field : fields)
+          field.update_ghost_values();
+        std::vector<types::global_dof_index> d(8), t(4);
+        std::vector<double>                  values(32);
+        for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+          {
+            dofs.active_cells[c]->get_dof_indices(d);
+            temperature_dofs.active_cells[c]->get_dof_indices(t);
+            for (unsigned int i = 0; i < 8; ++i)
+              for (unsigned int k = 0; k < 3; ++k)
+                values[8 * k + i] = fields[k](d[i]);
+            for (unsigned int i = 0; i < 4; ++i)
+              for (unsigned int k = 0; k < 2; ++k)
+                values[24 + 4 * k + i] = fields[3 + k](t[i]);
+            nodes.put(Physics::StateRecords::cell_key(
+                        dofs.active_cells[c]->id()),
+                      values);
+          }
+      }
+      sections[2].name = "bulk";
+      bulk.save_state(dofs, sections[2]);
+      sections[3].name = "grain boundaries";
+      if (with_cohesive)
+        cohesive.save_state(sections[3]);
+      sections[7].name = "ties";
+      if (with_ties)
+        ties.save_state(sections[7]);
+      sections[4].name = "contact";
+      if (with_contact)
+        contact.save_state(sections[4]);
+      sections[5].name = "crack faces";
+      if (with_crack)
+        crack.save_state(sections[5]);
+      sections[6].name = "fields";
+      if (field_writer)
+        field_writer->save_state(sections[6]);
+
+      Solver::write_checkpoint(
+        run_parameters.output.directory, step, current_time, sections, comm);
+      pcout << "Checkpoint at t = " << std::setprecision(4)
+            << 1e6 * current_time << " us (step " << step << ") in "
+            << run_parameters.output.directory << "/checkpoint-"
+            << Utilities::int_to_string(step, 10) << "/" << std::endl;
+    }
+
+    void
+    TimeLoop::resume(const std::string &checkpoint)
+    {
+      TimerOutput::Scope scope(timer, "Setup - resume from a checkpoint");
+      auto sections = Solver::read_checkpoint(checkpoint, comm);
+      for (const char *name : {"solver",
+                               "nodes",
+                               "bulk",
+                               "grain boundaries",
+                               "contact",
+                               "crack faces",
+                               "fields",
+                               "ties"})
+        if (sections.find(name) == sections.end())
+          throw Physics::CheckpointError("The checkpoint " + checkpoint +
+                                         " has no section '" + name + "'");
+      const auto &solver = sections["solver"];
+      const auto  cells  = solver.get_value<types::global_cell_index>("cells");
+      const auto  n_dofs =
+        solver.get_value<types::global_dof_index>("displacement dofs");
+      if (cells != triangulation.n_global_active_cells() ||
+          n_dofs != dofs.dof_handler.n_dofs())
+        throw Physics::CheckpointError(
+          "The checkpoint " + checkpoint + " is of a mesh of " +
+          std::to_string(cells) + " cells and " + std::to_string(n_dofs) +
+          " DoFs; these parameters make " +
+          std::to_string(triangulation.n_global_active_cells()) + " and " +
+          std::to_string(dofs.dof_handler.n_dofs()) +
+          ": resume with the parameters.prm of the run that wrote it.");
+      current_time             = solver.get_value<double>("time");
+      step                     = solver.get_value<unsigned int>("step");
+      stable_step              = solver.get_value<StableTimeStep>("stable step");
+      initial_time_step        = solver.get_value<double>("initial time step");
+      reported_time_step       = solver.get_value<double>("reported time step");
+      initial_energy           = solver.get_value<double>("initial energy");
+      largest_crack_face_depth = solver.get_value<double>("largest crack-face depth");
+      next_history             = solver.get_value<double>("next history");
+      next_field               = solver.get_value<double>("next field");
+      last_field               = solver.get_value<double>("last field");
+      next_checkpoint          = solver.get_value<double>("next checkpoint");
+      field_outputs            = solver.get_value<unsigned int>("field outputs");
+      resumed_history_offset = solver.get_value<std::uint64_t>("history offset");
+      history_rows   = solver.get_values<Output::HistoryRow>("history rows");
+      boundary_work  = solver.get_sum("boundary work");
+      boundary_power = solver.get_sum("boundary power");
+      plastic_work   = solver.get_sum("plastic work");
+      plastic_power  = solver.get_sum("plastic power");
+      stored_energy  = solver.get_sum("stored energy");
+      half_kick_energy = solver.get_sum("half-kick energy");
+      for_each_sum(cohesive_sums, [&](const char *name, double &value) {
+        value = solver.get_sum(name);
+      });
+
+      // Nodal fields: each owned DoF from the record of a cell that has it.
+      const auto &nodes = sections["nodes"];
+      {
+        std::vector<VectorType *> fields = {&u, &v, &f, &temperature, &heat_power};
+        std::vector<types::global_dof_index> d(8), t(4);
+        for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+          {
+            const auto &values = nodes.get(
+              Physics::StateRecords::cell_key(dofs.active_cells[c]->id()), 32);
+            dofs.active_cells[c]->get_dof_indices(d);
+            temperature_dofs.active_cells[c]->get_dof_indices(t);
+            for (unsigned int i = 0; i < 8; ++i)
+              if (dofs.locally_owned.is_element(d[i]))
+                for (unsigned int k = 0; k < 3; ++k)
+                  (*fields[k])(d[i]) = values[8 * k + i];
+            for (unsigned int i = 0; i < 4; ++i)
+              if (temperature_dofs.locally_owned.is_element(t[i]))
+                for (unsigned int k = 0; k < 2; ++k)
+                  (*fields[3 + k])(t[i]) = values[24 + 4 * k + i];
+          }
+        u.update_ghost_values();
+        v.update_ghost_values();
+        temperature.update_ghost_values();
+      }
+      bulk.load_state(dofs, sections["bulk"]);
+      if (with_ties)
+        ties.load_state(sections["ties"]);
+      if (with_cohesive)
+        cohesive.load_state(sections["grain boundaries"]);
+      if (with_contact)
+        contact.load_state(sections["contact"]);
+      if (with_crack)
+        crack.load_state(sections["crack faces"]);
+      resumed_field_state =
+        std::make_unique<Physics::StateRecords>(sections["fields"]);
+      resumed = true;
+      pcout << "Resuming from " << checkpoint << ": t = "
+            << std::setprecision(4) << 1e6 * current_time << " us, step "
+            << step << std::endl;
     }
 
     void

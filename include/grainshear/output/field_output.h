@@ -8,6 +8,8 @@
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/vector.h>
 
+#include <grainshear/physics/state_records.h>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +31,11 @@ namespace GrainShear
       /// Whether a run may go into a directory that holds an earlier run's
       /// output (whose files it then removes first).
       bool overwrite = false;
+      /// Checkpoints (a whole state to resume from, grainshear --resume):
+      /// every this much simulated time (µs) and/or wall time (minutes);
+      /// 0 switches either off.
+      double checkpoint_interval_us       = 0.;
+      double checkpoint_wall_interval_min = 0.;
       /// Not a parameter: set by the driver, written as the first line of
       /// histories.csv ("# " + provenance): code version and revision, the
       /// parameter file and the hash of the parameters used.
@@ -64,6 +71,13 @@ namespace GrainShear
         const double                                              time,
         const dealii::LinearAlgebra::distributed::Vector<double> *contact =
           nullptr);
+
+      /// Which files were written (the PVD and XDMF indices), for
+      /// checkpoints: saved by rank 0, restored on every rank.
+      void
+      save_state(Physics::StateRecords &records) const;
+      void
+      load_state(const Physics::StateRecords &records);
 
     private:
       const OutputParameters                      parameters;

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -110,11 +111,25 @@ namespace GrainShear
                     const MPI_Comm     comm,
                     const std::string &provenance = "");
 
+      /// Resuming a run: rank 0 cuts @p filename back to its first
+      /// @p offset bytes (what a checkpoint recorded, offset()) and appends.
+      HistoryWriter(const std::string  &filename,
+                    const MPI_Comm      comm,
+                    const std::uint64_t offset);
+
+      /// Bytes written so far (rank 0; 0 elsewhere).
+      std::uint64_t
+      offset();
+
       void
       write(const HistoryRow &row);
 
     private:
+      void
+      put(const std::string &text);
+
       std::ofstream file;
+      std::uint64_t bytes = 0; ///< written so far (rank 0)
     };
   } // namespace Output
 } // namespace GrainShear

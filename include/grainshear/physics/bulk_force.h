@@ -5,6 +5,7 @@
 
 #include <grainshear/materials/law_table.h>
 #include <grainshear/physics/dof_tables.h>
+#include <grainshear/physics/state_records.h>
 #include <grainshear/physics/f_bar.h>
 
 #include <vector>
@@ -117,6 +118,14 @@ namespace GrainShear
       {
         state_old.swap(state_new);
       }
+
+      /// The committed law history and the last evaluation's plastic
+      /// fields of every owned cell, keyed by cell (checkpoints).
+      void
+      save_state(const DofTables &dofs, StateRecords &records) const;
+      /// What save_state() wrote, for the cells this rank owns now.
+      void
+      load_state(const DofTables &dofs, const StateRecords &records);
 
       /// Number of points (all laws) owned by this rank.
       unsigned int

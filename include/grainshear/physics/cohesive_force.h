@@ -7,6 +7,7 @@
 #include <grainshear/materials/cohesive_triangular.h>
 #include <grainshear/materials/facet_strength.h>
 #include <grainshear/physics/dof_tables.h>
+#include <grainshear/physics/state_records.h>
 
 #include <array>
 #include <cstdint>
@@ -174,6 +175,15 @@ namespace GrainShear
       {
         failed_points_free = free;
       }
+
+      /// The committed point histories (and which failures were reported)
+      /// of the facets computed here, keyed by point, and rank 0's list of
+      /// crack-pattern files (checkpoints).
+      void
+      save_state(StateRecords &records) const;
+      /// What save_state() wrote, for the facets this rank computes now.
+      void
+      load_state(const StateRecords &records);
 
       /// Append to @p ids the facet id of every point whose committed
       /// history has failed since the last call (CrackFaceContact).

@@ -5,6 +5,8 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/tensor.h>
 
+#include <grainshear/physics/state_records.h>
+
 #include <cstdint>
 #include <vector>
 
@@ -12,6 +14,30 @@ namespace GrainShear
 {
   namespace Physics
   {
+    /**
+     * The energy account of a contact (ContactInterfaces, CrackFaceContact;
+     * doc/contact_kernel.md, "Energy"), accumulated since reinit().
+     */
+    struct ContactAccount
+    {
+      /// Work of the impulses, all of it and the last step's (J/m; the same
+      /// on every rank).
+      double work = 0., step_work = 0.;
+      /// Energy removed: the part every rank sums alike, and the part of
+      /// the DoFs this rank owns (J/m).
+      double loss = 0., owned_loss = 0.;
+      /// ½ m |Δv|² of the last velocity projection (same on every rank).
+      double last_projection_loss = 0.;
+      /// Steps whose sweeps left more than the tolerance.
+      unsigned int unconverged_steps = 0;
+
+      /// For checkpoints: the owned part as a sum, the rest as values.
+      void
+      save(StateRecords &records) const;
+      void
+      load(const StateRecords &records);
+    };
+
     /**
      * Parameters of the contact kernel, subsection "Physics/Contact".
      */

@@ -156,7 +156,7 @@ namespace GrainShear
       unsigned int
       n_unconverged_steps() const
       {
-        return unconverged_steps;
+        return account.unconverged_steps;
       }
 
       /**
@@ -223,7 +223,7 @@ namespace GrainShear
       double
       work() const
       {
-        return accumulated_work;
+        return account.work;
       }
 
       /// The work of the last step alone: its correct() and its
@@ -231,7 +231,20 @@ namespace GrainShear
       double
       last_work() const
       {
-        return step_work;
+        return account.step_work;
+      }
+
+      /// The energy account (checkpoints; nothing else lasts from one step
+      /// to the next).
+      void
+      save_state(StateRecords &records) const
+      {
+        account.save(records);
+      }
+      void
+      load_state(const StateRecords &records)
+      {
+        account.load(records);
       }
 
       /// Number of kernel nodes (all surfaces) and of surface DoF members.
@@ -291,12 +304,7 @@ namespace GrainShear
       ContactResult              kernel_result;
       bool                       kernel_active = false;
       bool                       velocity_projection = true;
-      double                     accumulated_work = 0., step_work = 0.;
-      /// loss(): the part every rank sums alike, and its owned-DoF part.
-      double                     accumulated_loss = 0., accumulated_owned_loss = 0.;
-      /// ½ m |Δv|² of the last project_velocities() (same on every rank).
-      double                     last_projection_loss = 0.;
-      unsigned int               unconverged_steps = 0;
+      ContactAccount             account;
     };
   } // namespace Physics
 } // namespace GrainShear

@@ -114,13 +114,21 @@ namespace GrainShear
       double
       work() const
       {
-        return accumulated_work;
+        return account.work;
       }
 
       /// Energy the crack-face contact removed since reinit() (J/m;
       /// collective): see "Energy" above.
       double
       loss() const;
+
+      /// The failed facets and the energy account (checkpoints).
+      void
+      save_state(StateRecords &records) const;
+      /// What save_state() wrote: the surfaces are rebuilt from the failed
+      /// facets (collective).
+      void
+      load_state(const StateRecords &records);
 
       /// Facets failed so far (global).
       unsigned int
@@ -145,7 +153,7 @@ namespace GrainShear
       unsigned int
       n_unconverged_steps() const
       {
-        return unconverged_steps;
+        return account.unconverged_steps;
       }
 
       /// The last kernel result.
@@ -225,10 +233,7 @@ namespace GrainShear
       /// Scratch of the failure exchange.
       std::vector<std::uint64_t> new_ids;
 
-      double       accumulated_work = 0.;
-      double       accumulated_loss = 0., accumulated_owned_loss = 0.;
-      double       last_projection_loss = 0.; ///< same on every rank
-      unsigned int unconverged_steps = 0;
+      ContactAccount account;
     };
   } // namespace Physics
 } // namespace GrainShear

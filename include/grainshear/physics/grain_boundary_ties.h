@@ -155,6 +155,14 @@ namespace GrainShear
         failed_points_free = free;
       }
 
+      /// The committed point histories, reported failures and the last tie
+      /// forces of the points homed here, keyed by point (checkpoints).
+      void
+      save_state(StateRecords &records) const;
+      /// What save_state() wrote, for the points homed here now.
+      void
+      load_state(const StateRecords &records);
+
       /// As CohesiveForce::append_new_failures(), for the points homed here.
       void
       append_new_failures(std::vector<std::uint64_t> &ids);

@@ -19,6 +19,7 @@
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/solver/time_stepping.h>
 
+#include <cstdint>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
@@ -66,6 +67,17 @@ namespace GrainShear
       /// inverted element.
       void
       run();
+
+      /**
+       * Continue from the checkpoint directory @p checkpoint (after setup()
+       * with the parameters the checkpoint was written with; collective):
+       * the state, the accumulated works, the history rows and output
+       * counters; run() then appends to the histories from where the
+       * checkpoint left them. Any number of ranks. Throws
+       * Physics::CheckpointError if the checkpoint is not of this setup.
+       */
+      void
+      resume(const std::string &checkpoint);
 
       /// No timing table at destruction (after an input error in setup()).
       void
@@ -217,6 +229,11 @@ namespace GrainShear
       update_time_step();
       void
       write_fields();
+      /// The whole state into Output/Directory/checkpoint-STEP/
+      /// (Solver::write_checkpoint()), with @p history_offset the bytes of
+      /// histories.csv written so far.
+      void
+      write_checkpoint(const std::uint64_t history_offset);
       /// The run summary (Output/Summary file) from the history rows, on
       /// rank 0; @p stop_reason empty for a run that reached its end.
       void
@@ -292,6 +309,15 @@ namespace GrainShear
       std::vector<double> velocity_before_kick; ///< owned v before that kick
       double         initial_energy = 0; ///< global
       std::vector<Output::HistoryRow>      history_rows;
+      /// Times of the next history row, field output and checkpoint, and of
+      /// the last field output (s); kept by checkpoints.
+      double next_history = 0, next_field = 0, next_checkpoint = 0,
+             last_field = -1;
+      /// Set by resume(): the bytes of histories.csv to continue after.
+      std::uint64_t resumed_history_offset = 0;
+      bool          resumed                = false;
+      /// The field writer's part of the checkpoint, until run() makes it.
+      std::unique_ptr<Physics::StateRecords> resumed_field_state;
       std::unique_ptr<Output::FieldWriter> field_writer;
     };
   } // namespace Solver
