@@ -9,12 +9,15 @@
 #include <grainshear/solver/checkpoint.h>
 #include <grainshear/solver/time_loop.h>
 
+#include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 namespace
 {
@@ -53,6 +56,47 @@ namespace
       << GRAINSHEAR_REVISION << "); parameters " << file << ", hash 0x"
       << std::hex << std::setw(16) << std::setfill('0') << hash;
     return s.str();
+  }
+
+  /**
+   * End the program with @p code after an error, on every rank alike. An
+   * error every rank meets (bad input: all read the same file) brings them
+   * all here: then rank 0 prints @p message and all return @p code. An
+   * error of one rank only leaves the others waiting in a collective call
+   * it will never make: after 10 s it prints its own message and aborts
+   * them all with @p code (mpirun then adds its abort notice), so nothing
+   * hangs.
+   */
+  int
+  fail(const MPI_Comm comm, const int code, const std::string &message)
+  {
+    const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+    if (dealii::Utilities::MPI::n_mpi_processes(comm) == 1)
+      {
+        std::cerr << message << std::endl;
+        return code;
+      }
+    MPI_Request request;
+    MPI_Ibarrier(comm, &request);
+    int        all_here = 0;
+    const auto start    = std::chrono::steady_clock::now();
+    while (!all_here &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(10))
+      {
+        MPI_Test(&request, &all_here, MPI_STATUS_IGNORE);
+        if (!all_here)
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    if (all_here)
+      {
+        if (rank == 0)
+          std::cerr << message << std::endl;
+        return code;
+      }
+    std::cerr << message << " (on MPI rank " << rank
+              << " only: stopping the other ranks)" << std::endl;
+    MPI_Abort(comm, code);
+    return code;
   }
 
   void
@@ -129,10 +173,7 @@ main(int argc, char **argv)
     }
   catch (const GrainShear::Parameters::InputError &e)
     {
-      if (root)
-        std::cerr << "grainshear: error in the input: " << e.what()
-                  << std::endl;
-      return 2;
+      return fail(comm, 2, std::string("grainshear: error in the input: ") + e.what());
     }
 
   run.output.overwrite = run.output.overwrite || overwrite;
@@ -140,102 +181,123 @@ main(int argc, char **argv)
   if (resume)
     run.output.directory = resume_directory;
 
+  if (root)
+    std::cout << "GrainShear: " << arg << " -> " << run.output.directory << "/"
+              << std::endl;
+  GrainShear::Solver::TimeLoop simulation(run, comm, std::cout);
+  // Every error ends all ranks with one code and message (fail()). Caught
+  // with the simulation still alive: its timer must not be destroyed while
+  // an exception is in flight (deal.II then prints an MPI warning banner
+  // instead of the diagnostic).
+  const auto stop = [&](const int code, const std::string &message) {
+    simulation.disable_timing_output();
+    return fail(comm, code, message);
+  };
+  const auto unexpected = [&](const std::exception &e) {
+    return stop(1,
+                "grainshear: unexpected error (rank " +
+                  std::to_string(dealii::Utilities::MPI::this_mpi_process(comm)) +
+                  "): " + e.what());
+  };
+
+  // Test hooks of the suite (tests/unstable_run_diagnostics.cc), from the
+  // environment: GRAINSHEAR_TEST_HOOK = "nan:N" puts a NaN into the state
+  // after step N; "setup-error:R" fails the setup on rank R alone.
+  const char *const hook_text = std::getenv("GRAINSHEAR_TEST_HOOK");
+  const std::string hook      = hook_text ? hook_text : "";
+  const auto        hook_value = [&](const std::string &name) {
+    return hook.rfind(name + ":", 0) == 0 ?
+             std::stoi(hook.substr(name.size() + 1)) :
+             -1;
+  };
+  if (hook_value("nan") >= 0)
+    simulation.inject_non_finite_at(hook_value("nan"));
+
+  // What setup refuses (a roughness or a polycrystal it cannot mesh, a
+  // profile or seeds file with an error) is a problem with the input.
   try
     {
-      if (root)
-        std::cout << "GrainShear: " << arg << " -> " << run.output.directory
-                  << "/" << std::endl;
-      GrainShear::Solver::TimeLoop simulation(run, comm, std::cout);
-      // What setup refuses (a roughness or a polycrystal it cannot mesh, a
-      // profile or seeds file with an error) is a problem with the input.
-      try
-        {
-          simulation.setup();
-        }
-      catch (const dealii::ExceptionBase &e)
-        {
-          simulation.disable_timing_output();
-          if (root)
-            std::cerr << "grainshear: error in the input (building the mesh "
-                         "and tables): "
-                      << GrainShear::Parameters::user_message(e) << std::endl;
-          return 2;
-        }
-      // A resumed run continues in its directory from its newest
-      // checkpoint.
-      if (resume)
-        {
-          std::string checkpoint =
-            root ? GrainShear::Solver::latest_checkpoint(resume_directory) : "";
-          checkpoint = dealii::Utilities::MPI::broadcast(comm, checkpoint, 0);
-          try
-            {
-              if (checkpoint.empty())
-                throw GrainShear::Physics::CheckpointError(
-                  "no checkpoint in " + resume_directory +
-                  " (the run had Output/Checkpoint interval = 0, or was "
-                  "stopped before its first checkpoint)");
-              simulation.resume(checkpoint);
-            }
-          catch (const GrainShear::Physics::CheckpointError &e)
-            {
-              simulation.disable_timing_output();
-              if (root)
-                std::cerr << "grainshear: cannot resume: " << e.what() << "."
-                          << std::endl;
-              return 2;
-            }
-        }
-      // Nothing is written before the input has passed setup: then the
-      // directory is checked (a used one is refused unless Output/
-      // Overwrite), on every rank alike.
-      try
-        {
-          if (!resume)
-            {
-              GrainShear::Output::prepare_run_directory(run.output, comm);
-              if (root)
-                GrainShear::Output::write_atomically(
-                  run.output.directory + "/parameters.prm",
-                  [&](std::ostream &out) {
-                    prm.print_parameters(out,
-                                         dealii::ParameterHandler::ShortPRM);
-                  });
-            }
-        }
-      catch (const GrainShear::Output::OutputDirectoryError &e)
-        {
-          simulation.disable_timing_output();
-          if (root)
-            std::cerr << "grainshear: error in the output: " << e.what()
-                      << std::endl;
-          return 2;
-        }
-      // Caught here, with the simulation still alive: its timer must not be
-      // destroyed while an exception is in flight (deal.II then prints an
-      // MPI warning banner instead of the diagnostic).
-      try
-        {
-          simulation.run();
-        }
-      catch (const GrainShear::Solver::SimulationUnstable &e)
-        {
-          simulation.disable_timing_output();
-          if (root)
-            std::cerr << "grainshear: " << e.what() << std::endl;
-          return 3;
-        }
+      AssertThrow(hook_value("setup-error") !=
+                    int(dealii::Utilities::MPI::this_mpi_process(comm)),
+                  dealii::ExcMessage("an error on this rank only (test hook "
+                                     "GRAINSHEAR_TEST_HOOK)"));
+      simulation.setup();
+    }
+  catch (const dealii::ExceptionBase &e)
+    {
+      return stop(2,
+                  "grainshear: error in the input (building the mesh and "
+                  "tables): " +
+                    GrainShear::Parameters::user_message(e));
     }
   catch (const std::exception &e)
     {
-      // An error on one rank only: the others may wait in a collective
-      // call for it, so the message goes out first and then all stop.
-      std::cerr << "grainshear: unexpected error (rank "
-                << dealii::Utilities::MPI::this_mpi_process(comm)
-                << "): " << e.what() << std::endl;
-      if (dealii::Utilities::MPI::n_mpi_processes(comm) > 1)
-        MPI_Abort(comm, 1);
-      return 1;
+      return unexpected(e);
+    }
+
+  // A resumed run continues in its directory from its newest checkpoint.
+  if (resume)
+    try
+      {
+        std::string checkpoint =
+          root ? GrainShear::Solver::latest_checkpoint(resume_directory) : "";
+        checkpoint = dealii::Utilities::MPI::broadcast(comm, checkpoint, 0);
+        if (checkpoint.empty())
+          throw GrainShear::Physics::CheckpointError(
+            "no checkpoint in " + resume_directory +
+            " (the run had Output/Checkpoint interval = 0, or was stopped "
+            "before its first checkpoint)");
+        simulation.resume(checkpoint);
+      }
+    catch (const GrainShear::Physics::CheckpointError &e)
+      {
+        return stop(2, std::string("grainshear: cannot resume: ") + e.what() + ".");
+      }
+    catch (const std::exception &e)
+      {
+        return unexpected(e);
+      }
+
+  // Nothing is written before the input has passed setup: then the
+  // directory is checked (a used one is refused unless Output/Overwrite),
+  // on every rank alike.
+  try
+    {
+      if (!resume)
+        {
+          GrainShear::Output::prepare_run_directory(run.output, comm);
+          if (root)
+            GrainShear::Output::write_atomically(
+              run.output.directory + "/parameters.prm", [&](std::ostream &out) {
+                prm.print_parameters(out, dealii::ParameterHandler::ShortPRM);
+              });
+        }
+    }
+  catch (const GrainShear::Output::OutputDirectoryError &e)
+    {
+      return stop(2, std::string("grainshear: error in the output: ") + e.what());
+    }
+  catch (const std::exception &e)
+    {
+      return unexpected(e);
+    }
+
+  try
+    {
+      simulation.run();
+    }
+  catch (const GrainShear::Solver::SimulationUnstable &e)
+    {
+      return stop(3, std::string("grainshear: ") + e.what());
+    }
+  catch (const GrainShear::Physics::CheckpointError &e)
+    {
+      return stop(2, std::string("grainshear: error writing a checkpoint: ") +
+                       e.what() + ".");
+    }
+  catch (const std::exception &e)
+    {
+      return unexpected(e);
     }
   return 0;
 }

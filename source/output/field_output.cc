@@ -67,7 +67,8 @@ namespace GrainShear
                         overwrite,
                         "false: refuse to run into a Directory that holds an "
                         "earlier run's output (histories.csv, the summary, "
-                        "parameters.prm, field files). true: remove those "
+                        "parameters.prm, field files, checkpoints). true: "
+                        "remove those "
                         "files first, so no stale field file or history row "
                         "stays next to the new ones (other files are left).",
                         Patterns::Bool());

@@ -53,9 +53,12 @@ namespace GrainShear
       if (!fs::is_directory(parameters.directory, error))
         return files;
       for (const auto &entry : fs::directory_iterator(parameters.directory, error))
-        if (entry.is_regular_file(error) &&
-            is_run_file(entry.path().filename().string(), parameters))
-          files.push_back(entry.path().string());
+        {
+          const std::string name = entry.path().filename().string();
+          if ((entry.is_regular_file(error) && is_run_file(name, parameters)) ||
+              (entry.is_directory(error) && starts_with(name, "checkpoint-")))
+            files.push_back(entry.path().string());
+        }
       std::sort(files.begin(), files.end());
       return files;
     }
@@ -91,7 +94,7 @@ namespace GrainShear
                       "Output/Overwrite = true (or run grainshear "
                       "--overwrite) to replace that run.";
           for (const auto &file : earlier)
-            if (problem.empty() && !fs::remove(file, error))
+            if (problem.empty() && fs::remove_all(file, error) == 0)
               problem = "Output/Directory = " + dir + ": cannot remove " +
                         file + " of the earlier run (" + error.message() + ").";
           // Writable? (a read-only directory fails here, not after setup)

@@ -945,12 +945,68 @@ namespace GrainShear
              std::to_string(1e6 * c->center()[1]) + ") um (reference)";
     }
 
+    std::string
+    TimeLoop::non_finite_node() const
+    {
+      const std::pair<const char *, const VectorType *> fields[] = {
+        {"displacement", &u}, {"velocity", &v}, {"force", &f}};
+      for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+        for (unsigned int a = 0; a < 4; ++a)
+          {
+            std::ostringstream what;
+            for (const auto &[name, field] : fields)
+              for (unsigned int comp = 0; comp < 2; ++comp)
+                {
+                  const unsigned int i = dofs.index(c, a, comp);
+                  if (i < field->locally_owned_size() &&
+                      !std::isfinite(field->local_element(i)))
+                    what << name << (comp ? " y = " : " x = ")
+                         << field->local_element(i);
+                }
+            const unsigned int t = temperature_dofs.index(c, a);
+            if (t < temperature.locally_owned_size() &&
+                !std::isfinite(temperature.local_element(t)))
+              what << "temperature = " << temperature.local_element(t);
+            if (!what.str().empty())
+              {
+                const auto &X = dofs.active_cells[c]->vertex(a);
+                return what.str() + " at the node (" + std::to_string(1e6 * X[0]) +
+                       ", " + std::to_string(1e6 * X[1]) + ") um of the " +
+                       cell_description(c);
+              }
+          }
+      return "";
+    }
+
+    void
+    TimeLoop::inject_non_finite_value()
+    {
+      // The first specimen node of the lowest rank that has one.
+      unsigned int first = numbers::invalid_unsigned_int;
+      for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+        if (dofs.active_cells[c]->material_id() == Geometry::Body::specimen &&
+            dofs.index(c, 0, 0) < v.locally_owned_size())
+          {
+            first = c;
+            break;
+          }
+      const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
+      const unsigned int chosen = Utilities::MPI::min(
+        first == numbers::invalid_unsigned_int ? numbers::invalid_unsigned_int :
+                                                 rank,
+        comm);
+      if (rank == chosen)
+        v.local_element(dofs.index(first, 0, 0)) =
+          std::numeric_limits<double>::quiet_NaN();
+    }
+
     void
     TimeLoop::check_stability(const bool with_history_row)
     {
       u.update_ghost_values();
       const auto local_J   = bulk.min_jacobian(u);
-      const bool bad_local = !(local_J.first > 0);
+      const std::string local_non_finite = non_finite_node();
+      const bool bad_local = !(local_J.first > 0) || !local_non_finite.empty();
       // Every column of the last history row (the sums of the whole state:
       // a NaN anywhere reaches one of them).
       std::string non_finite_column;
@@ -965,23 +1021,26 @@ namespace GrainShear
               }
         }
       const bool finite = non_finite_column.empty();
-      const double worst_J =
-        Utilities::MPI::min(bad_local ? -1. : local_J.first, comm);
-      if (finite && worst_J > 0)
+      if (Utilities::MPI::logical_or(bad_local || !finite, comm) == false)
         return;
 
-      // Say where: the first rank with a bad cell reports it.
+      // Say where: the first rank with a bad node or cell reports it.
       std::string where =
         "in a non-finite state (history column " + non_finite_column + ")";
       const auto  reports = Utilities::MPI::all_gather(
         comm,
-        bad_local ? cell_description(local_J.second) + ", det F = " +
-                      std::to_string(local_J.first) :
-                    std::string());
+        !local_non_finite.empty() ?
+          "with a non-finite value: " + local_non_finite :
+          (bad_local ? "with an inverted or non-finite element: " +
+                         cell_description(local_J.second) +
+                         ", det F = " + std::to_string(local_J.first) :
+                       std::string()));
       for (const auto &r : reports)
         if (!r.empty())
           {
-            where = "with an inverted or non-finite element: " + r;
+            where = r;
+            if (!finite)
+              where += " (history column " + non_finite_column + ")";
             break;
           }
       write_fields();
@@ -1096,6 +1155,8 @@ namespace GrainShear
                   since_checkpoint.restart();
                 }
               advance();
+              if (step == inject_non_finite_at_step)
+                inject_non_finite_value();
               progress.update(current_time, step);
               if (step_interval > 0 && step % step_interval == 0)
                 {

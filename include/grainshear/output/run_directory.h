@@ -27,8 +27,9 @@ namespace GrainShear
      * The files of an earlier run in Output/Directory, by the names this
      * program writes: histories.csv, the summary, parameters.prm,
      * contact_log.csv, field files (fields*.vtu/pvtu/pvd/h5/xdmf, the
-     * crack pattern cohesive-*.vtu and cohesive.pvd) and unfinished *.part
-     * files. Empty if the directory does not exist.
+     * crack pattern cohesive-*.vtu and cohesive.pvd), unfinished *.part
+     * files and the checkpoint directories checkpoint-*. Empty if the
+     * directory does not exist.
      */
     std::vector<std::string>
     earlier_run_files(const OutputParameters &parameters);

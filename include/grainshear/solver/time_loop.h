@@ -86,6 +86,15 @@ namespace GrainShear
         timer.disable_output();
       }
 
+      /// Test hook (the suite's unstable-run test): after step @p step, put
+      /// a NaN into the velocity of one specimen node, so that the run must
+      /// stop, say where and when and save its fields.
+      void
+      inject_non_finite_at(const unsigned int step)
+      {
+        inject_non_finite_at_step = step;
+      }
+
       /// One time step (no output, no checks): for tests and benchmarks.
       void
       advance();
@@ -211,10 +220,19 @@ namespace GrainShear
       void
       correct_crack_faces(const double dt);
       /// Stop (SimulationUnstable, after writing the fields) on an inverted
-      /// element (det F <= 0 at a point) or, with @p with_history_row, a
-      /// non-finite energy in the last history row.
+      /// element (det F <= 0 at a point), a non-finite nodal value (which
+      /// node, which cell) or, with @p with_history_row, a non-finite value
+      /// in the last history row.
       void
       check_stability(const bool with_history_row);
+      /// The first non-finite nodal value (displacement, velocity, force,
+      /// temperature) among the DoFs this rank owns: what, which node, which
+      /// cell; empty if there is none.
+      std::string
+      non_finite_node() const;
+      /// What inject_non_finite_at() does.
+      void
+      inject_non_finite_value();
       /// "specimen cell at (x, y) um (reference)" for a locally owned cell
       /// (index into dofs.active_cells), for the stop diagnostics.
       std::string
@@ -316,6 +334,7 @@ namespace GrainShear
       /// Set by resume(): the bytes of histories.csv to continue after.
       std::uint64_t resumed_history_offset = 0;
       bool          resumed                = false;
+      unsigned int  inject_non_finite_at_step = numbers::invalid_unsigned_int;
       /// The field writer's part of the checkpoint, until run() makes it.
       std::unique_ptr<Physics::StateRecords> resumed_field_state;
       std::unique_ptr<Output::FieldWriter> field_writer;
