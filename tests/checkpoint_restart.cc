@@ -46,16 +46,8 @@
 
 namespace
 {
+  using GrainShearTests::read_file;
   namespace fs = std::filesystem;
-
-  std::string
-  read_file(const std::string &name)
-  {
-    std::ifstream     in(name, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
 
   /// A file without the lines that differ by construction: the time stamp
   /// deal.II writes into field files and the histories' provenance line

@@ -37,20 +37,12 @@
 
 namespace
 {
+  using GrainShearTests::read_file;
   struct Outcome
   {
     int         code;    ///< exit code, -1 for a signal, 124 for the time limit
     std::string message; ///< stderr
   };
-
-  std::string
-  read_file(const std::string &name)
-  {
-    std::ifstream     in(name);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
 
   Outcome
   run(const std::string &launcher, const std::string &file)

@@ -13,6 +13,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
+#include <string>
 
 namespace GrainShearTests
 {
@@ -24,6 +26,16 @@ namespace GrainShearTests
     t[0] = a;
     t[1] = b;
     return t;
+  }
+
+  /// The whole content of file @p name (empty if it cannot be read).
+  inline std::string
+  read_file(const std::string &name)
+  {
+    std::ifstream     in(name, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
   }
 
   inline std::ofstream &

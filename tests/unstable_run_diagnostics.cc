@@ -25,16 +25,8 @@
 
 namespace
 {
+  using GrainShearTests::read_file;
   namespace fs = std::filesystem;
-
-  std::string
-  read_file(const std::string &name)
-  {
-    std::ifstream     in(name);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
 
   /// The line of @p text that starts with "grainshear:", or "(none)".
   std::string
