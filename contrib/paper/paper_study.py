@@ -31,7 +31,8 @@ Environment: GRAINSHEAR (the executable; default build/grainshear of this
 source tree, or $GRAINSHEAR_BUILD/grainshear).
 
 Prints per variant the window means of the transverse free-surface velocity
-(0.1-0.3, 0.3-0.6, 0.6-1 us), its peak, the mean contact area and mu_eff =
+(0.1-0.3, 0.3-0.6, 0.6-1 us), the decay (the last window over the first), its
+peak, the mean contact area and mu_eff =
 |tau|/sigma_n after 0.1 us, and the wall time of each run; the same table
 goes to OUT/STUDY.md. The runs and the table need only the standard
 library; the figure needs matplotlib (if the python3 running this has none,
@@ -168,6 +169,8 @@ def figures(h):
     for t0, t1 in [(0.1, 0.3), (0.3, 0.6), (0.6, 1.0)]:
         result[f"v {t0}-{t1}"] = (window_mean(h, v, t0, t1) if t_end >= t1 - 1e-9
                                   else float("nan"))
+    first = result["v 0.1-0.3"]
+    result["decay"] = result["v 0.6-1.0"] / first if first else float("nan")
     result["v peak"] = max(h[v])
     result["t peak"] = h["time_us"][h[v].index(result["v peak"])]
     result["u 0.1-end"] = window_mean(h, "normal_free_surface_velocity_m_per_s",
@@ -182,6 +185,7 @@ def figures(h):
 COLUMNS = [("v 0.1-0.3", "v_fs 0.1-0.3 µs (m/s)", "{:.1f}"),
            ("v 0.3-0.6", "0.3-0.6", "{:.1f}"),
            ("v 0.6-1.0", "0.6-1", "{:.1f}"),
+           ("decay", "ratio 0.6-1 / 0.1-0.3", "{:.2f}"),
            ("v peak", "peak v_fs (m/s)", "{:.1f}"),
            ("t peak", "at (µs)", "{:.2f}"),
            ("u 0.1-end", "u_fs after 0.1 (m/s)", "{:.1f}"),
@@ -249,7 +253,7 @@ def plot(study, variants, results, png):
         if panel == "area":
             ax.set_ylim(0, 105)
         if panel == "mu":
-            ax.set_ylim(0, 1)
+            ax.set_ylim(bottom=0)
     axes[0][0].legend(fontsize=7)
     fig.suptitle(STUDIES[study][0] + " — friction cell, V0 = 148 m/s, α = 18°",
                  fontsize=10)
@@ -322,9 +326,8 @@ def main(argv):
     text = table(study, labels, results, seeds, walls)
     if os.environ.get("PAPER_STUDY_REEXEC") != "1":
         print(text)
-        if not replot:
-            with open(out + ".md", "w") as f:
-                f.write(text)
+        with open(out + ".md", "w") as f:
+            f.write(text)
     plot(study, labels, results, png)
     return 0
 
