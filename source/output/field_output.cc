@@ -194,7 +194,7 @@ namespace GrainShear
                                    dir + "/fields.xdmf.part",
                                    comm);
           if (root)
-            for (const std::string name : {h5, std::string("fields.xdmf")})
+            for (const std::string &name : {h5, std::string("fields.xdmf")})
               {
                 std::error_code error;
                 std::filesystem::rename(dir + "/" + name + ".part",

@@ -53,8 +53,8 @@ namespace GrainShear
     StateRecords::cell_key(const dealii::CellId &id)
     {
       const auto b = id.to_binary<2>();
-      return {(std::uint64_t(b[0]) << 32) | b[1],
-              (std::uint64_t(b[2]) << 32) | b[3]};
+      return Key{{(std::uint64_t(b[0]) << 32) | b[1],
+                  (std::uint64_t(b[2]) << 32) | b[3]}};
     }
 
     void
@@ -195,8 +195,9 @@ namespace GrainShear
       data.reserve(n);
       for (std::uint64_t i = 0; i < n; ++i)
         {
-          const Key  key = {take<std::uint64_t>(in, where),
-                            take<std::uint64_t>(in, where)};
+          Key key;
+          key[0] = take<std::uint64_t>(in, where);
+          key[1] = take<std::uint64_t>(in, where);
           const auto size = take<std::uint64_t>(in, where);
           if (size > (std::uint64_t(1) << 32))
             throw CheckpointError(where + " is damaged");

@@ -950,6 +950,13 @@ namespace GrainShear
     {
       const std::pair<const char *, const VectorType *> fields[] = {
         {"displacement", &u}, {"velocity", &v}, {"force", &f}};
+      // The quick answer first (this runs at every history row).
+      bool all_finite = true;
+      for (const VectorType *field : {&u, &v, &f, &temperature})
+        for (unsigned int i = 0; i < field->locally_owned_size(); ++i)
+          all_finite = all_finite && std::isfinite(field->local_element(i));
+      if (all_finite)
+        return "";
       for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
         for (unsigned int a = 0; a < 4; ++a)
           {

@@ -55,7 +55,7 @@ namespace GrainShear
       static Key
       point_key(const std::uint64_t facet_id, const unsigned int end)
       {
-        return {facet_id, end};
+        return Key{{facet_id, end}};
       }
 
       void
