@@ -1246,6 +1246,20 @@ namespace GrainShear
       return result;
     }
 
+    double
+    quad_shape_quality(const std::array<Point<2>, 4> &c)
+    {
+      // counter-clockwise: 0, 1, 3, 2
+      const std::array<Point<2>, 4> p    = {{c[0], c[1], c[3], c[2]}};
+      double                        area = 0, perimeter = 0;
+      for (unsigned int i = 0; i < 4; ++i)
+        {
+          area += 0.5 * cross(p[i] - p[0], p[(i + 1) % 4] - p[0]);
+          perimeter += (p[(i + 1) % 4] - p[i]).norm();
+        }
+      return perimeter > 0 ? 16. * area / (perimeter * perimeter) : 0.;
+    }
+
     ShapeQuality
     shape_quality(const std::vector<std::array<Point<2>, 4>> &quads)
     {
@@ -1258,13 +1272,12 @@ namespace GrainShear
       for (const auto &c : quads)
         {
           // counter-clockwise: 0, 1, 3, 2
-          const std::array<Point<2>, 4> p    = {{c[0], c[1], c[3], c[2]}};
-          double                        area = 0, perimeter = 0;
+          const std::array<Point<2>, 4> p         = {{c[0], c[1], c[3], c[2]}};
+          double                        perimeter = 0;
           for (unsigned int i = 0; i < 4; ++i)
             {
               const Tensor<1, 2> e1 = p[(i + 1) % 4] - p[i];
               const Tensor<1, 2> e0 = p[i] - p[(i + 3) % 4];
-              area += 0.5 * cross(p[i] - p[0], p[(i + 1) % 4] - p[0]);
               perimeter += e1.norm();
               q.min_edge = std::min(q.min_edge, e1.norm());
               q.max_edge = std::max(q.max_edge, e1.norm());
@@ -1273,7 +1286,7 @@ namespace GrainShear
               q.min_corner_sine =
                 std::min(q.min_corner_sine, l > 0 ? cross(e0, e1) / l : 0.);
             }
-          const double qs = 16. * area / (perimeter * perimeter);
+          const double qs = quad_shape_quality(c);
           q.min           = std::min(q.min, qs);
           sum += qs;
           sum_h += perimeter / 4.;

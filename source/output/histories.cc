@@ -55,7 +55,10 @@ namespace GrainShear
               "effective_friction_flyer",
               "sliding_um_flyer",
               "half_kick_energy_J_per_m",
-              "crack_face_depth_um"};
+              "crack_face_depth_um",
+              "min_shape_quality_target",
+              "min_shape_quality_specimen",
+              "min_shape_quality_flyer"};
     }
 
     std::vector<double>
@@ -104,7 +107,10 @@ namespace GrainShear
               r.contact[1].friction_coefficient,
               1e6 * r.contact[1].sliding,
               r.half_kick_energy,
-              1e6 * r.crack_face_depth};
+              1e6 * r.crack_face_depth,
+              r.min_shape_quality[0],
+              r.min_shape_quality[1],
+              r.min_shape_quality[2]};
     }
 
     HistoryWriter::HistoryWriter(const std::string &filename,

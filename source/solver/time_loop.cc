@@ -2,6 +2,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <grainshear/geometry/grain_boundaries.h>
+#include <grainshear/geometry/polycrystal.h>
 #include <grainshear/geometry/stack.h>
 #include <grainshear/output/progress.h>
 #include <grainshear/output/run_summary.h>
@@ -768,21 +769,31 @@ namespace GrainShear
                           comm,
                           ArrayView<double>(global, n_sums));
 
-      // Maxima per body: nodal temperature, point plastic strain rate.
-      double maxima[6] = {0, 0, 0, 0, 0, 0};
+      // Maxima per body: nodal temperature, point plastic strain rate, and
+      // −Q_shape of the cells in the current configuration (a minimum).
+      double maxima[9] = {0, 0, 0, 0, 0, 0, -1, -1, -1};
       for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
         {
-          const unsigned int body = dofs.active_cells[c]->material_id();
+          const auto        &cell = dofs.active_cells[c];
+          const unsigned int body = cell->material_id();
+          std::array<Point<2>, 4> x;
           for (unsigned int a = 0; a < 4; ++a)
-            maxima[body] =
-              std::max(maxima[body],
-                       temperature.local_element(temperature_dofs.index(c, a)));
+            {
+              maxima[body] =
+                std::max(maxima[body],
+                         temperature.local_element(temperature_dofs.index(c, a)));
+              x[a] = cell->vertex(a);
+              for (unsigned int d = 0; d < 2; ++d)
+                x[a][d] += u.local_element(dofs.index(c, a, d));
+            }
           maxima[3 + body] =
             std::max(maxima[3 + body], bulk.max_plastic_strain_rate(c));
+          maxima[6 + body] =
+            std::max(maxima[6 + body], -Geometry::quad_shape_quality(x));
         }
-      Utilities::MPI::max(ArrayView<const double>(maxima, 6),
+      Utilities::MPI::max(ArrayView<const double>(maxima, 9),
                           comm,
-                          ArrayView<double>(maxima, 6));
+                          ArrayView<double>(maxima, 9));
 
       row.normal_velocity_rear      = global[normal] / L;
       row.transverse_velocity_rear  = global[transverse] / L;
@@ -845,6 +856,7 @@ namespace GrainShear
         {
           row.max_temperature[b]         = maxima[b];
           row.max_plastic_strain_rate[b] = maxima[3 + b];
+          row.min_shape_quality[b]       = -maxima[6 + b];
         }
       return row;
     }

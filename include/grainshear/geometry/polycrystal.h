@@ -262,6 +262,10 @@ namespace GrainShear
     create_polycrystal_triangulation(dealii::Triangulation<2> &tria,
                                      const PolycrystalMesh    &mesh);
 
+    /// Q_shape = 16 A / P² of one quad, vertices in deal.II order.
+    double
+    quad_shape_quality(const std::array<dealii::Point<2>, 4> &quad);
+
     /// Q_shape and corner sines of a set of quads given by their vertices in
     /// deal.II order (0, 1, 2, 3 = lower left, lower right, upper left,
     /// upper right).

@@ -86,6 +86,11 @@ namespace GrainShear
       /// and largest equivalent plastic strain rate at a point (1/s).
       double max_temperature[3]         = {0, 0, 0};
       double max_plastic_strain_rate[3] = {0, 0, 0};
+      /// Per body: the smallest Q_shape = 16 A / P² of its cells in the
+      /// current configuration X + u (Eq. 7's shape factor; 1 for a square,
+      /// 0 for a collapsed cell): how far the mesh has distorted (1 for an
+      /// absent body).
+      double min_shape_quality[3] = {1, 1, 1};
     };
 
     /// Column names of histories.csv, units in the names.
