@@ -526,6 +526,13 @@ namespace GrainShear
           const auto tessellation =
             make_tessellation(polycrystal, L, H1 + lift_target, H);
           grain_mesh = make_polycrystal_mesh(tessellation, polycrystal);
+          // The seeds come from the tessellation alone (not the mesh): a
+          // grain keeps its label at any element size.
+          for (const auto &seed : tessellation.seeds)
+            result.grain_label.push_back(
+              (static_cast<std::uint64_t>(std::llround(1e9 * seed[0]) & 0xffffffff)
+               << 32) |
+              static_cast<std::uint64_t>(std::llround(1e9 * seed[1]) & 0xffffffff));
           coarse.add_polycrystal(grain_mesh, stack.with_flyer);
           std::ostringstream s;
           s << std::setprecision(4) << "Polycrystal: " << grain_mesh.n_grains

@@ -20,6 +20,20 @@ namespace GrainShear
                         dealii::Patterns::Selection("fixed|Weibull"),
                         "Per-facet T_max and K_IC: the same on every facet "
                         "(fixed) or Weibull distributed (Sec. 4).");
+      prm.declare_entry(
+        "Strength field",
+        "facet",
+        dealii::Patterns::Selection("facet|grain boundary"),
+        "What one Weibull draw of T_max and K_IC belongs to. facet: each "
+        "facet of the mesh (segments of about the polycrystal element size), "
+        "so that a finer mesh has more, independent draws along a boundary: "
+        "the weakest-link field, and the crack statistics, change with the "
+        "element size. grain boundary: every facet between the same two "
+        "grains shares one draw (a boundary is one physical interface), so "
+        "refining the mesh or changing its element size leaves the strength "
+        "field unchanged; the Weibull modulus is then the scatter between "
+        "boundaries (about three per grain), and two grains that meet along "
+        "two separate pieces (across the periodic sides) share a strength.");
       prm.declare_entry("Maximum traction",
                         "5",
                         dealii::Patterns::Double(0., 1.e3),
@@ -58,6 +72,9 @@ namespace GrainShear
       fracture_toughness_modulus =
         prm.get_double("Fracture toughness Weibull modulus");
       seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+      field = prm.get("Strength field") == "grain boundary" ?
+                Field::grain_boundary :
+                Field::facet;
       AssertThrow(max_traction > 0. && fracture_toughness > 0.,
                   dealii::ExcMessage(
                     "Maximum traction and Fracture toughness must be > 0."));
@@ -109,6 +126,18 @@ namespace GrainShear
                                           const double modulus)
     {
       return scale * std::pow(-std::log(u), 1. / modulus);
+    }
+
+    FacetStrength
+    FacetStrengthSampler::sample(const std::uint64_t                  facet_id,
+                                 const std::array<std::uint64_t, 2> &grains) const
+    {
+      if (parameters.field == Parameters::Field::facet)
+        return sample(facet_id);
+      // The unordered pair, mixed into one id (facet_seed() mixes again).
+      const std::uint64_t a = std::min(grains[0], grains[1]);
+      const std::uint64_t b = std::max(grains[0], grains[1]);
+      return sample(facet_seed(a, b));
     }
 
     FacetStrength
@@ -165,7 +194,10 @@ namespace GrainShear
           << weibull_mean(parameters.fracture_toughness,
                           parameters.fracture_toughness_modulus) /
                1e6
-          << " MPa m^1/2), seed = " << parameters.seed;
+          << " MPa m^1/2), seed = " << parameters.seed
+          << (parameters.field == Parameters::Field::grain_boundary ?
+                ", one draw per grain boundary" :
+                "");
       return s.str();
     }
   } // namespace Materials

@@ -277,7 +277,8 @@ namespace GrainShear
     CohesiveForce::reinit(
       const DofTables                                   &dofs,
       const Materials::CohesiveTriangular::Parameters   &law,
-      const Materials::FacetStrengthSampler::Parameters &strength)
+      const Materials::FacetStrengthSampler::Parameters &strength,
+      const std::vector<std::uint64_t>                  &grain_label)
     {
       dof_tables   = &dofs;
       cohesive_law = std::make_unique<const CohesiveTriangular>(law);
@@ -290,7 +291,8 @@ namespace GrainShear
       for (unsigned int k = 0; k < n; ++k)
         {
           const FacetRecord &rec = facets[k];
-          facet_law[k] = cohesive_law->facet(sampler.sample(rec.facet_id));
+          facet_law[k] = cohesive_law->facet(
+            sampler.sample(rec.facet_id, strength_labels(rec.grain, grain_label)));
           for (unsigned int s = 0; s < 2; ++s)
             for (unsigned int a = 0; a < 2; ++a)
               for (unsigned int c = 0; c < 2; ++c)

@@ -20,7 +20,7 @@ namespace GrainShear
 
       /// Doubles per facet in collect()'s exchange: id, 8 DoFs, 8 shape
       /// values, 7 geometry values.
-      constexpr unsigned int facet_size = 24;
+      constexpr unsigned int facet_size = 26;
 
       /// Node a (0, 1) of side s that point e of a conforming facet sits on.
       unsigned int
@@ -83,7 +83,9 @@ namespace GrainShear
                        rec.point[1][1],
                        rec.normal[0],
                        rec.normal[1],
-                       0.5 * rec.length});
+                       0.5 * rec.length,
+                       double(rec.grain[0]),
+                       double(rec.grain[1])});
         }
       not_on_node = Utilities::MPI::min(not_on_node, comm);
       AssertThrow(not_on_node == std::numeric_limits<std::uint64_t>::max(),
@@ -248,6 +250,8 @@ namespace GrainShear
             }
           for (unsigned int i = 0; i < 7; ++i)
             hf.geometry[i] = all[g][17 + i];
+          hf.grain = {{static_cast<unsigned int>(all[g][24]),
+                       static_cast<unsigned int>(all[g][25])}};
           facets.push_back(hf);
         }
       points.clear();
@@ -285,7 +289,8 @@ namespace GrainShear
       const Materials::CohesiveTriangular::Parameters   &law,
       const Materials::FacetStrengthSampler::Parameters &strength,
       const VectorType                                  &mass,
-      const double                                       time_step)
+      const double                                       time_step,
+      const std::vector<std::uint64_t>                  &grain_label)
     {
       AssertThrow(time_step > 0., ExcMessage("GrainBoundaryTies: need dt > 0."));
       dof_tables    = &dofs;
@@ -297,7 +302,8 @@ namespace GrainShear
       facet_indices.resize(8 * facets.size());
       for (unsigned int k = 0; k < facets.size(); ++k)
         {
-          facet_law[k] = cohesive_law->facet(sampler.sample(facets[k].facet_id));
+          facet_law[k] = cohesive_law->facet(sampler.sample(
+            facets[k].facet_id, strength_labels(facets[k].grain, grain_label)));
           for (unsigned int i = 0; i < 8; ++i)
             facet_indices[8 * k + i] = dofs.local_index(facets[k].dofs[i]);
         }

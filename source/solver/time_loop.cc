@@ -54,6 +54,7 @@ namespace GrainShear
                                   run_parameters.polycrystal,
                                   run_parameters.roughness);
       mesh_report = mesh.report;
+      grain_label = mesh.grain_label;
       // In a polycrystal only cells of the same grain (or of the same steel
       // body) are welded across x = 0/L; different grains meet there at a
       // grain boundary. A structured specimen is welded everywhere.
@@ -252,7 +253,8 @@ namespace GrainShear
                       run_parameters.cohesive,
                       run_parameters.facet_strength,
                       mass,
-                      stable_step.dt);
+                      stable_step.dt,
+                      grain_label);
           ties.tie_velocities(v,
                               nullptr,
                               stable_step.dt,
@@ -488,7 +490,8 @@ namespace GrainShear
       if (with_cohesive)
         cohesive.reinit(dofs,
                         run_parameters.cohesive,
-                        run_parameters.facet_strength);
+                        run_parameters.facet_strength,
+                        grain_label);
       // Failed facets: their faces join the crack-face contact, their
       // points carry nothing (doc/cohesive.md, "Crack faces").
       with_crack = with_cohesive && run_parameters.cohesive.crack_face_contact;

@@ -7,6 +7,7 @@
 #include <deal.II/grid/grid_tools.h>
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -124,6 +125,11 @@ namespace GrainShear
       /// a polycrystal piece, the coarse cell id (p4est tree) for a structured
       /// specimen (each coarse cell one grain), invalid_unsigned_int in steel.
       std::vector<unsigned int> grain_of_coarse_cell;
+      /// Per grain id of a polycrystal: a label that does not depend on the
+      /// mesh (the grain's Voronoi seed position), for strengths drawn per
+      /// grain boundary (the ids are numbered along the mesh's pieces and
+      /// change with the element size). Empty for a structured specimen.
+      std::vector<std::uint64_t> grain_label;
       /// Coarse periodic face pairs on x = 0/L (all bodies) given to
       /// add_periodicity; the DoFs weld only those of the same grain.
       std::vector<dealii::GridTools::PeriodicFacePair<

@@ -1,6 +1,7 @@
 #ifndef grainshear_materials_facet_strength_h
 #define grainshear_materials_facet_strength_h
 
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -76,6 +77,16 @@ namespace GrainShear
         double fracture_toughness_modulus = 3.;
         /// Seed of the per-facet streams.
         std::uint64_t seed = 1;
+        /// What one draw belongs to: each facet (the mesh's own segments of
+        /// grain boundary, so the field changes with the element size), or
+        /// each grain boundary (all facets between two grains share one draw,
+        /// whatever the mesh).
+        enum class Field
+        {
+          facet,
+          grain_boundary
+        };
+        Field field = Field::facet;
 
         /**
          * Declare the entries in the current subsection of @p prm, in the
@@ -95,6 +106,14 @@ namespace GrainShear
       /// T_max and K_IC of the facet with global id @p facet_id.
       FacetStrength
       sample(const std::uint64_t facet_id) const;
+
+      /// T_max and K_IC of the facet with global id @p facet_id between the
+      /// grains labelled @p grains (labels that do not depend on the mesh),
+      /// by Parameters::field: the facet's own draw, or that of its grain
+      /// boundary (the unordered pair of labels).
+      FacetStrength
+      sample(const std::uint64_t                  facet_id,
+             const std::array<std::uint64_t, 2> &grains) const;
 
       /// One line for the log: distribution, scales, moduli, seed.
       std::string

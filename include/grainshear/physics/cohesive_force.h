@@ -20,6 +20,17 @@ namespace GrainShear
 {
   namespace Physics
   {
+    /// The labels of a facet's two grains for the strength sampler: from
+    /// @p grain_label (per grain id) if given, else the ids themselves.
+    inline std::array<std::uint64_t, 2>
+    strength_labels(const std::array<unsigned int, 2> &grains,
+                    const std::vector<std::uint64_t>  &grain_label)
+    {
+      if (grain_label.empty())
+        return {{grains[0], grains[1]}};
+      return {{grain_label.at(grains[0]), grain_label.at(grains[1])}};
+    }
+
     /**
      * Nodal forces of the cohesive grain boundaries (doc/model.md,
      * paper Sec. 2.1, Eqs. 1-2) on the polycrystal specimen, whose grains own
@@ -121,14 +132,18 @@ namespace GrainShear
       /**
        * Phase 2: after dofs.add_ghost_indices() (the local numbering it
        * makes is what the tables store): local indices, per-facet strength
-       * from FacetStrengthSampler::sample(facet_id) (partition independent),
+       * from FacetStrengthSampler::sample(facet_id, labels) (partition
+       * independent; @p grain_label: per grain id a label that does not
+       * depend on the mesh, Geometry::StackMesh::grain_label, for Strength
+       * field = grain boundary; empty: the grain ids),
        * law constants, virgin histories. @p dofs must stay alive (used by
        * stiffness_limit() and write_crack_pattern()).
        */
       void
       reinit(const DofTables                                  &dofs,
              const Materials::CohesiveTriangular::Parameters  &law,
-             const Materials::FacetStrengthSampler::Parameters &strength);
+             const Materials::FacetStrengthSampler::Parameters &strength,
+             const std::vector<std::uint64_t> &grain_label = {});
 
       /// Sums over the facets this rank computes (local; the caller reduces).
       struct Sums
@@ -314,6 +329,14 @@ namespace GrainShear
       facet_records() const
       {
         return facets;
+      }
+
+      /// The law constants (T_max, δ_n, λ_cr) of the facets computed here,
+      /// in the order of facet_records() (after reinit()).
+      const std::vector<Materials::CohesiveTriangular::Facet> &
+      facet_laws() const
+      {
+        return facet_law;
       }
 
     private:

@@ -111,7 +111,8 @@ namespace GrainShear
              const Materials::CohesiveTriangular::Parameters   &law,
              const Materials::FacetStrengthSampler::Parameters &strength,
              const VectorType                                  &mass,
-             const double                                       time_step);
+             const double                                       time_step,
+             const std::vector<std::uint64_t> &grain_label = {});
 
       /// Where in the step tie_velocities() is called.
       enum class Stage
@@ -192,6 +193,7 @@ namespace GrainShear
         std::array<types::global_dof_index, 8> dofs;  ///< [s][a][c]
         std::array<double, 8>                  shape; ///< [e][s][a]
         std::array<double, 7>                  geometry; ///< X0, X1, n, w
+        std::array<unsigned int, 2>            grain;    ///< of side 0, 1
       };
       struct Point
       {

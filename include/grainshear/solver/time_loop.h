@@ -202,6 +202,13 @@ namespace GrainShear
       {
         return temperature_dofs;
       }
+      /// Per grain id, its mesh-independent label (Geometry::StackMesh::
+      /// grain_label; empty for a structured specimen).
+      const std::vector<std::uint64_t> &
+      grain_labels() const
+      {
+        return grain_label;
+      }
       /// Number of active cells (all ranks).
       types::global_cell_index
       n_cells() const
@@ -305,6 +312,8 @@ namespace GrainShear
         component_of_dof; ///< 0: x, 1: y, per owned DoF
 
       std::vector<std::string> mesh_report; ///< what the mesh builder said
+      /// Per grain, a label independent of the mesh (strengths per boundary).
+      std::vector<std::uint64_t> grain_label;
 
       StableTimeStep stable_step;
       std::vector<double> wave_speed_of_cell; ///< c_max per owned cell (m/s)
