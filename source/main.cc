@@ -207,7 +207,8 @@ main(int argc, char **argv)
   const std::string hook      = hook_text ? hook_text : "";
   const auto        hook_value = [&](const std::string &name) {
     return hook.rfind(name + ":", 0) == 0 ?
-             std::stoi(hook.substr(name.size() + 1)) :
+             static_cast<int>(
+               std::strtol(hook.c_str() + name.size() + 1, nullptr, 10)) :
              -1;
   };
   if (hook_value("nan") >= 0)
