@@ -21,22 +21,8 @@ import os
 import sys
 import xml.etree.ElementTree as ET
 
-
-def import_matplotlib(argv):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        return plt
-    except ImportError:
-        fallback = "/usr/bin/python3"
-        if os.path.realpath(sys.executable) != os.path.realpath(fallback) \
-                and os.access(fallback, os.X_OK) \
-                and not os.environ.get("GRAINSHEAR_PLOT_FALLBACK"):
-            os.environ["GRAINSHEAR_PLOT_FALLBACK"] = "1"
-            os.execv(fallback, [fallback, os.path.abspath(__file__)] + argv[1:])
-        sys.exit("plot_crack_pattern: matplotlib is missing "
-                 "(Debian: apt-get install python3-matplotlib)")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from grainshear_plotting import pyplot  # noqa: E402
 
 
 def last_vtu(path):
@@ -103,7 +89,7 @@ def main(argv):
         points = [(x + warp * disp[3 * k], y + warp * disp[3 * k + 1])
                   for k, (x, y) in enumerate(points)]
 
-    plt = import_matplotlib(argv)
+    plt = pyplot("plot_crack_pattern", argv)
     from matplotlib.collections import LineCollection
     um = 1e6
     seg = [[(points[a][0] * um, points[a][1] * um),

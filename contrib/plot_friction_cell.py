@@ -11,26 +11,18 @@ If the python3 running this has no matplotlib, the script re-runs itself
 under /usr/bin/python3 (Debian's, python3-matplotlib), as
 contrib/python_with_matplotlib.sh would pick.
 """
-import csv
 import os
 import sys
 
-SYSTEM_PYTHON = "/usr/bin/python3"
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from grainshear_plotting import is_fallback_run, pyplot, read_histories, window_mean  # noqa: E402
 
 
 def read(path):
-    # The first line, "# GrainShear ...", says which code and parameters
-    # made the file; comment lines are skipped.
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    if not rows:
+    h = read_histories(path)
+    if h is None:
         sys.exit(f"plot_friction_cell: {path} has no data rows")
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
-
-
-def window_mean(h, key, t0, t1):
-    values = [v for t, v in zip(h["time_us"], h[key]) if t0 <= t <= t1]
-    return sum(values) / len(values) if values else float("nan")
+    return h
 
 
 def summary(name, h):
@@ -60,24 +52,10 @@ def main(argv):
         return 0 if len(argv) >= 2 and argv[1] in ("-h", "--help") else 2
     bonded, contact = read(argv[1]), read(argv[2])
     output = argv[3] if len(argv) > 3 else "friction_cell.png"
-    if os.environ.get("PLOT_FRICTION_CELL_REEXEC") != "1":
+    if not is_fallback_run():
         summary("bonded, flat", bonded)
         summary("contact, rough (mesh B), mu = 0", contact)
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        if (os.path.realpath(sys.executable) != os.path.realpath(SYSTEM_PYTHON)
-                and os.path.exists(SYSTEM_PYTHON)
-                and os.environ.get("PLOT_FRICTION_CELL_REEXEC") != "1"):
-            env = dict(os.environ, PLOT_FRICTION_CELL_REEXEC="1")
-            # Not the venv's site-packages: Debian's python finds its own.
-            env.pop("PYTHONPATH", None)
-            env.pop("PYTHONHOME", None)
-            os.execve(SYSTEM_PYTHON, [SYSTEM_PYTHON] + argv, env)
-        sys.exit("plot_friction_cell: matplotlib is missing "
-                 "(Debian: apt-get install python3-matplotlib)")
+    plt = pyplot("plot_friction_cell", argv)
 
     cases = [("bonded, flat", bonded, "tab:blue"),
              ("contact, rough B, $\\mu = 0$", contact, "tab:red")]

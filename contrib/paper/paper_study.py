@@ -39,7 +39,6 @@ library; the figure needs matplotlib (if the python3 running this has none,
 the script re-runs itself under Debian's /usr/bin/python3 for the plot).
 """
 import concurrent.futures
-import csv
 import os
 import subprocess
 import sys
@@ -47,7 +46,8 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
-SYSTEM_PYTHON = "/usr/bin/python3"
+sys.path.insert(0, os.path.dirname(HERE))
+from grainshear_plotting import is_fallback_run, pyplot, read_histories, window_mean  # noqa: E402
 
 
 def roughness(mesh):
@@ -150,17 +150,6 @@ def run_one(job):
     return directory, code, time.time() - start
 
 
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else None
-
-
-def window_mean(h, key, t0, t1):
-    values = [v for t, v in zip(h["time_us"], h[key]) if t0 <= t <= t1]
-    return sum(values) / len(values) if values else float("nan")
-
-
 def figures(h):
     """The figures of merit of one run (NaN past its end)."""
     v = "transverse_free_surface_velocity_m_per_s"
@@ -216,22 +205,7 @@ def table(study, variants, results, seeds, walls):
 
 
 def plot(study, variants, results, png):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        if (os.path.realpath(sys.executable) != os.path.realpath(SYSTEM_PYTHON)
-                and os.path.exists(SYSTEM_PYTHON)
-                and os.environ.get("PAPER_STUDY_REEXEC") != "1"):
-            env = dict(os.environ, PAPER_STUDY_REEXEC="1")
-            env.pop("PYTHONPATH", None)
-            env.pop("PYTHONHOME", None)
-            sys.stdout.flush()
-            os.execve(SYSTEM_PYTHON, [SYSTEM_PYTHON] + sys.argv + ["--replot"], env)
-        print("paper_study: matplotlib is missing (Debian: apt-get install "
-              "python3-matplotlib); no figure")
-        return
+    plt = pyplot("paper_study", sys.argv, ["--replot"])
     panels = STUDIES[study][2]
     fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6),
                              squeeze=False)
@@ -317,14 +291,14 @@ def main(argv):
 
     results = []
     for label, directories in layout:
-        runs = [read(os.path.join(d, "output", "histories.csv")) for d in directories]
+        runs = [read_histories(os.path.join(d, "output", "histories.csv")) for d in directories]
         if any(r is None for r in runs):
             print(f"paper_study: {label}: no histories (run it first)")
             return 1
         results.append(runs)
     labels = [label for label, _ in layout]
     text = table(study, labels, results, seeds, walls)
-    if os.environ.get("PAPER_STUDY_REEXEC") != "1":
+    if not is_fallback_run():
         print(text)
         with open(out + ".md", "w") as f:
             f.write(text)
