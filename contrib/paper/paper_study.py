@@ -14,6 +14,12 @@ alumina on 50 um steel, L = 60 um, V0 = 148 m/s, 18 degrees, mu = 0):
          15, 20, 10 um)
   fig9   steel initial yield stress sigma_0 = 1 and 0.4 GPa (mesh B)
   fig11  steel hardening exponent beta = 1000, 50, 10, 5 (mesh B)
+  fig5-polycrystal, fig12
+         the same cell with a cracking polycrystal specimen (2 um grains,
+         extrinsic grain boundaries, Weibull T_max of scale 5 GPa, or 0.1,
+         1 and 10 GPa for Fig. 12): about 15 000 cells and a step of
+         0.006 ns, hours per run to 1 us today (doc/paper.md); --end-time
+         gives a shorter look
 
 Options:
   --end-time US   simulated time (default: the file's 1 us)
@@ -61,6 +67,21 @@ def steel(**values):
             "  end\nend\n")
 
 
+def polycrystal(t_max=None):
+    """A cracking polycrystal specimen (2 µm grains, 1 µm elements, the
+    extrinsic grain boundaries: the bulk time step), Weibull T_max of scale
+    t_max (GPa; Sec. 3.2.3 uses 0.1, 1, 10) or the default 5 GPa."""
+    text = ("subsection Geometry\n  subsection Stack\n"
+            "    set Specimen mesh = polycrystal\n  end\n"
+            "  subsection Polycrystal\n    set Mean grain size = 2\n"
+            "    set Element size = 1\n  end\nend\n"
+            "subsection Materials\n  subsection Grain boundaries\n"
+            "    set Activation = extrinsic\n")
+    if t_max is not None:
+        text += f"    set Maximum traction = {t_max}\n"
+    return text + "  end\nend\n"
+
+
 BONDED = ("subsection Geometry\n  subsection Stack\n"
           "    set Target interface = bonded\n  end\n"
           "  subsection Roughness\n"
@@ -75,6 +96,14 @@ STUDIES = {
              [("bonded, flat", BONDED, False),
               ("contact, rough B, $\\mu$ = 0", roughness("B"), True)],
              ["v", "u", "area", "mu"]),
+    "fig5-polycrystal": ("Fig. 5a: rough contact on a cracking polycrystal",
+                         [("contact, rough B, polycrystal",
+                           roughness("B") + polycrystal(), True)],
+                         ["v", "area", "cracks"]),
+    "fig12": ("Fig. 12: grain-boundary strength (mesh B, polycrystal)",
+              [(f"$T_{{max}}$ = {t} GPa", roughness("B") + polycrystal(t), True)
+               for t in (0.1, 1, 10)],
+              ["v", "area", "cracks"]),
     "fig8": ("Fig. 8: surface roughness (Fig. 7 meshes A-E)",
              [(f"mesh {m} (ceramic {lc}, steel {ls} µm)", roughness(m), True)
               for m, lc, ls in [("A", 20, 15), ("B", 15, 15), ("C", 10, 15),
@@ -98,6 +127,8 @@ PANELS = {
     "area": ("contact_area_percent_target", "effective contact area (%)"),
     "mu": ("effective_friction_target",
            "effective friction coefficient $\\mu_{eff} = |\\tau|/\\sigma_n$"),
+    "cracks": ("cracked_fraction_failed",
+               "failed grain-boundary length fraction"),
 }
 
 
@@ -168,6 +199,7 @@ def figures(h):
     result["mu"] = window_mean(h, "effective_friction_target", 0.1, t_end)
     result["plastic work"] = h["plastic_work_J_per_m"][-1]
     result["T max"] = max(h["max_temperature_target_K"])
+    result["cracks"] = h["cracked_fraction_failed"][-1]
     return result
 
 
@@ -181,7 +213,8 @@ COLUMNS = [("v 0.1-0.3", "v_fs 0.1-0.3 µs (m/s)", "{:.1f}"),
            ("area", "contact area after 0.1 (%)", "{:.1f}"),
            ("mu", "μ_eff after 0.1", "{:.3f}"),
            ("plastic work", "W_p end (J/m)", "{:.4f}"),
-           ("T max", "max T steel (K)", "{:.0f}")]
+           ("T max", "max T steel (K)", "{:.0f}"),
+           ("cracks", "failed GB fraction end", "{:.3f}")]
 
 
 def table(study, variants, results, seeds, walls):
