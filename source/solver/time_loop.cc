@@ -1224,15 +1224,39 @@ namespace GrainShear
         sums.n_softening = std::lround(softening);
         sums.n_failed    = std::lround(failed);
       }
+
+      /// The sections of a checkpoint, one per physics (write_checkpoint()
+      /// writes all of them, resume() requires all of them).
+      enum CheckpointSection
+      {
+        solver_section,
+        nodes_section,
+        bulk_section,
+        cohesive_section,
+        ties_section,
+        contact_section,
+        crack_section,
+        fields_section,
+        n_sections
+      };
+      const char *const section_name[n_sections] = {"solver",
+                                                    "nodes",
+                                                    "bulk",
+                                                    "grain boundaries",
+                                                    "ties",
+                                                    "contact",
+                                                    "crack faces",
+                                                    "fields"};
     } // namespace
 
     void
     TimeLoop::write_checkpoint(const std::uint64_t history_offset)
     {
       TimerOutput::Scope scope(timer, "Output - checkpoints");
-      std::vector<Physics::StateRecords> sections(8);
-      auto &solver = sections[0];
-      solver.name  = "solver";
+      std::vector<Physics::StateRecords> sections(n_sections);
+      for (unsigned int i = 0; i < n_sections; ++i)
+        sections[i].name = section_name[i];
+      auto &solver = sections[solver_section];
       solver.put_value("cells", triangulation.n_global_active_cells());
       solver.put_value("displacement dofs", dofs.dof_handler.n_dofs());
       solver.put_value("time", current_time);
@@ -1262,8 +1286,7 @@ namespace GrainShear
 
       // Nodal fields per cell, every DoF of the cell (ghosts made current
       // in copies: the run's own ghost entries stay as they are).
-      auto &nodes = sections[1];
-      nodes.name  = "nodes";
+      auto &nodes = sections[nodes_section];
       {
         std::vector<VectorType> fields = {u, v, f, temperature, heat_power};
         for (auto &field : fields)
@@ -1285,23 +1308,17 @@ namespace GrainShear
                       values);
           }
       }
-      sections[2].name = "bulk";
-      bulk.save_state(dofs, sections[2]);
-      sections[3].name = "grain boundaries";
+      bulk.save_state(dofs, sections[bulk_section]);
       if (with_cohesive)
-        cohesive.save_state(sections[3]);
-      sections[7].name = "ties";
+        cohesive.save_state(sections[cohesive_section]);
       if (with_ties)
-        ties.save_state(sections[7]);
-      sections[4].name = "contact";
+        ties.save_state(sections[ties_section]);
       if (with_contact)
-        contact.save_state(sections[4]);
-      sections[5].name = "crack faces";
+        contact.save_state(sections[contact_section]);
       if (with_crack)
-        crack.save_state(sections[5]);
-      sections[6].name = "fields";
+        crack.save_state(sections[crack_section]);
       if (field_writer)
-        field_writer->save_state(sections[6]);
+        field_writer->save_state(sections[fields_section]);
 
       Solver::write_checkpoint(
         run_parameters.output.directory, step, current_time, sections, comm);
@@ -1316,18 +1333,11 @@ namespace GrainShear
     {
       TimerOutput::Scope scope(timer, "Setup - resume from a checkpoint");
       auto sections = Solver::read_checkpoint(checkpoint, comm);
-      for (const char *name : {"solver",
-                               "nodes",
-                               "bulk",
-                               "grain boundaries",
-                               "contact",
-                               "crack faces",
-                               "fields",
-                               "ties"})
+      for (const char *name : section_name)
         if (sections.find(name) == sections.end())
           throw Physics::CheckpointError("The checkpoint " + checkpoint +
                                          " has no section '" + name + "'");
-      const auto &solver = sections["solver"];
+      const auto &solver = sections[section_name[solver_section]];
       const auto  cells  = solver.get_value<types::global_cell_index>("cells");
       const auto  n_dofs =
         solver.get_value<types::global_dof_index>("displacement dofs");
@@ -1365,7 +1375,7 @@ namespace GrainShear
       });
 
       // Nodal fields: each owned DoF from the record of a cell that has it.
-      const auto &nodes = sections["nodes"];
+      const auto &nodes = sections[section_name[nodes_section]];
       {
         std::vector<VectorType *> fields = {&u, &v, &f, &temperature, &heat_power};
         std::vector<types::global_dof_index> d(8), t(4);
@@ -1388,17 +1398,17 @@ namespace GrainShear
         v.update_ghost_values();
         temperature.update_ghost_values();
       }
-      bulk.load_state(dofs, sections["bulk"]);
+      bulk.load_state(dofs, sections[section_name[bulk_section]]);
       if (with_ties)
-        ties.load_state(sections["ties"]);
+        ties.load_state(sections[section_name[ties_section]]);
       if (with_cohesive)
-        cohesive.load_state(sections["grain boundaries"]);
+        cohesive.load_state(sections[section_name[cohesive_section]]);
       if (with_contact)
-        contact.load_state(sections["contact"]);
+        contact.load_state(sections[section_name[contact_section]]);
       if (with_crack)
-        crack.load_state(sections["crack faces"]);
+        crack.load_state(sections[section_name[crack_section]]);
       resumed_field_state =
-        std::make_unique<Physics::StateRecords>(sections["fields"]);
+        std::make_unique<Physics::StateRecords>(sections[section_name[fields_section]]);
       resumed = true;
       pcout << "Resuming from " << checkpoint << ": t = "
             << std::setprecision(4) << 1e6 * current_time << " us, step "
