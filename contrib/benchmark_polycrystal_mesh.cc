@@ -9,6 +9,8 @@
 //   benchmark_polycrystal_mesh [key=value ...]
 //     L=100 H=540 d=2 h=0.5 seed=1 lloyd=20 lmin=1 qmin=0.25   (µm, see
 //     Geometry/Polycrystal in polycrystal.h)
+//     mesh=grains     Mesh algorithm = split grains (default: split
+//                     triangles, the mesh at its nominal size)
 //     distributed=1   build a parallel::distributed::Triangulation (p4est)
 //                     instead of a serial one
 //     glue=1          add_periodicity on the pairs on x = 0/L and on the
@@ -35,6 +37,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -59,7 +62,8 @@ main(int argc, char **argv)
                                             {"distributed", "0"},
                                             {"vtu", ""},
                                             {"verbose", "0"},
-                                            {"glue", "0"}};
+                                            {"glue", "0"},
+                                            {"mesh", "triangles"}};
   for (int i = 1; i < argc; ++i)
     {
       const std::string a  = argv[i];
@@ -79,6 +83,9 @@ main(int argc, char **argv)
   prm.lloyd_iterations      = std::stoul(arg["lloyd"]);
   prm.min_edge_length_ratio = std::stod(arg["lmin"]);
   prm.min_shape_quality     = std::stod(arg["qmin"]);
+  AssertThrow(arg["mesh"] == "triangles" || arg["mesh"] == "grains",
+              ExcMessage("mesh=triangles or mesh=grains"));
+  prm.mesh_algorithm = "split " + arg["mesh"];
   const double L = 1e-6 * std::stod(arg["L"]), H = 1e-6 * std::stod(arg["H"]),
                y0 = 1e-6 * std::stod(arg["y0"]);
 
@@ -97,8 +104,8 @@ main(int argc, char **argv)
     out << "Polycrystal " << arg["L"] << " x " << arg["H"]
         << " um, d = " << arg["d"] << " um, h = " << arg["h"] << " um, seed "
         << prm.seed << ", " << prm.lloyd_iterations
-        << " Lloyd iterations, l_min = " << prm.min_edge_length_ratio << " h"
-        << std::endl;
+        << " Lloyd iterations, l_min = " << prm.min_edge_length_ratio
+        << " h, mesh algorithm " << prm.mesh_algorithm << std::endl;
   timer.start();
 
   const Tessellation tess = make_tessellation(prm, L, y0, H);
@@ -219,6 +226,47 @@ main(int argc, char **argv)
           << "periodic faces " << periodic.size() << ", welded (same grain) "
           << welded.size() << std::endl;
     }
+  // The two figures of the time step: the smallest transit time over that
+  // of a cell of the nominal size h (the acoustic speed is the same in every
+  // grain, so it is the shortest vertex distance over h), and the cell count
+  // over L H / h².
+  double   shortest = std::numeric_limits<double>::max();
+  Point<2> where;
+  for (const auto &cell : tria->active_cell_iterators())
+    if (cell->is_locally_owned() &&
+        cell->minimum_vertex_distance() < shortest)
+      {
+        shortest = cell->minimum_vertex_distance();
+        where    = cell->center();
+      }
+  if (arg["verbose"] == "1")
+    {
+      out << "shortest vertex distance " << 1e6 * shortest
+          << " um in the cell at (" << 1e6 * where[0] << ", "
+          << 1e6 * where[1] << ") um, in the piece" << std::endl;
+      for (const auto &piece : tess.pieces)
+        {
+          bool inside = true;
+          for (unsigned int i = 0; i < piece.polygon.size(); ++i)
+            {
+              const auto a = piece.polygon[i],
+                         b = piece.polygon[(i + 1) % piece.polygon.size()];
+              inside = inside && ((b[0] - a[0]) * (where[1] - a[1]) -
+                                    (b[1] - a[1]) * (where[0] - a[0]) >=
+                                  0);
+            }
+          if (inside)
+            for (const auto &p : piece.polygon)
+              out << "  (" << 1e6 * p[0] << ", " << 1e6 * p[1] << ")\n";
+        }
+    }
+  shortest               = Utilities::MPI::min(shortest, MPI_COMM_WORLD);
+  const double h_nominal = 1e-6 * prm.element_size_um;
+  if (root)
+    out << "transit-time ratio (shortest vertex distance / h) "
+        << shortest / h_nominal << ", cell-count ratio (cells h^2 / (L H)) "
+        << tria->n_global_active_cells() * h_nominal * h_nominal / (L * H)
+        << std::endl;
 
   if (!arg["vtu"].empty())
     {

@@ -1,5 +1,6 @@
 // Expected: the mesh quality Q_shape = 16 A / P^2 (Eq. 7 with C = 16) and its
-// refusal.
+// refusal, for Mesh algorithm = split grains (tests/polycrystal_nominal_mesh.cc
+// covers the default, split triangles).
 // (1) Square lattice of seeds (file), 4 x 4 in a 4 x 4 µm specimen: the grains
 //     are unit squares, each split into four 0.5 x 0.5 squares, so Q_shape = 1
 //     (min and mean) and every corner has sine 1, also after the two
@@ -47,6 +48,7 @@ main(int argc, char **argv)
           std::make_tuple("rectangles.txt", 4e-6, 2e-6)})
       {
         PolycrystalParameters prm;
+        prm.mesh_algorithm   = "split grains";
         prm.seeds_file       = file;
         prm.lloyd_iterations = 0;
         prm.element_size_um  = 0.2;
@@ -62,6 +64,7 @@ main(int argc, char **argv)
   }
   {
     PolycrystalParameters prm;
+    prm.mesh_algorithm    = "split grains";
     const double          L = 20e-6, H = 10e-6;
     const Tessellation    tess = make_tessellation(prm, L, 20e-6, H);
     const PolycrystalMesh mesh = make_polycrystal_mesh(tess, prm);

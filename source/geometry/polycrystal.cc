@@ -6,6 +6,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <deal.II/grid/tria.h>
 #include <grainshear/geometry/polycrystal.h>
+#include <grainshear/geometry/polygon_triangulation.h>
 
 #include <algorithm>
 #include <cmath>
@@ -78,6 +79,20 @@ namespace GrainShear
                         "cell (Eq. 7 with C = 16, so 1 for a square); a mesh "
                         "with a worse cell is refused.",
                         Patterns::Double(0., 1.));
+      prm.add_parameter(
+        "Mesh algorithm",
+        mesh_algorithm,
+        "How the grains are meshed (doc/polycrystal.md). 'split triangles': "
+        "each grain is triangulated with triangles of side 2.5 h (smoothed "
+        "interior points, the grain-boundary edges split into equal segments "
+        "seen alike from both sides) and each triangle is split into three "
+        "quadrilaterals, so cells are close to the Element size h everywhere "
+        "and the stable time step is that of cells of size h. 'split grains': "
+        "each grain is split at its centroid into one quadrilateral per "
+        "corner and the whole specimen is refined uniformly until its largest "
+        "cell is below h, which leaves cells much smaller than h in small "
+        "grains (time step several times shorter); kept for comparison.",
+        Patterns::Selection("split triangles|split grains"));
       prm.leave_subsection();
       prm.leave_subsection();
     }
@@ -993,6 +1008,92 @@ namespace GrainShear
           }
         return d;
       }
+
+      /// The "split triangles" mesh of the tessellation (doc/polycrystal.md):
+      /// every edge of a piece split into segments of about @p side
+      /// (split_segment, the same points on both sides of a grain boundary
+      /// and of x = 0/L), the piece triangulated with triangles of that
+      /// side, and each triangle (p, q, r) split into three quads by its
+      /// centroid c and edge midpoints: the quad of corner p is c, m_rp, p,
+      /// m_pq counter-clockwise, deal.II order {c, m_rp, m_pq, p}. Every line
+      /// then points from the centroid to a midpoint or from a midpoint to a
+      /// corner, in both cells that share it, so the two faces of a
+      /// grain-boundary or periodic pair have the same orientation (as in
+      /// the split-grains mesh).
+      void
+      split_triangles(const Tessellation                   &tessellation,
+                      const double                          side,
+                      PolycrystalMesh                      &mesh,
+                      std::vector<std::array<Point<2>, 4>> &quads)
+      {
+        for (const Tessellation::Piece &piece : tessellation.pieces)
+          {
+            std::vector<Point<2>>           boundary;
+            std::vector<types::boundary_id> segment_id;
+            const unsigned int              m = piece.polygon.size();
+            for (unsigned int i = 0; i < m; ++i)
+              for (const Point<2> &p : split_segment(piece.polygon[i],
+                                                     piece.polygon[(i + 1) % m],
+                                                     side))
+                {
+                  boundary.push_back(p);
+                  segment_id.push_back(piece.edge_id[i]);
+                }
+            const PolygonTriangulation t =
+              triangulate_convex_polygon(boundary, side);
+            const unsigned int nb   = boundary.size();
+            const unsigned int base = mesh.vertices.size();
+            mesh.vertices.insert(mesh.vertices.end(),
+                                 t.points.begin(),
+                                 t.points.end());
+            // One midpoint vertex per triangle edge of the piece.
+            std::map<std::pair<unsigned int, unsigned int>, unsigned int> mid;
+            const auto midpoint = [&](const unsigned int i, const unsigned int j) {
+              const auto key = std::minmax(i, j);
+              const auto it  = mid.find(key);
+              if (it != mid.end())
+                return it->second;
+              const unsigned int v = mesh.vertices.size();
+              mesh.vertices.push_back(0.5 * (t.points[i] + t.points[j]));
+              mid.emplace(key, v);
+              return v;
+            };
+            for (const auto &tri : t.triangles)
+              {
+                const unsigned int c = mesh.vertices.size();
+                mesh.vertices.push_back(
+                  (1. / 3.) *
+                  (t.points[tri[0]] + t.points[tri[1]] + t.points[tri[2]]));
+                for (unsigned int k = 0; k < 3; ++k)
+                  {
+                    const unsigned int p = tri[k], q = tri[(k + 1) % 3],
+                                       r = tri[(k + 2) % 3];
+                    const unsigned int m_pq = midpoint(p, q),
+                                       m_rp = midpoint(r, p);
+                    CellData<2> cell;
+                    cell.vertices    = {c, m_rp, m_pq, base + p};
+                    cell.material_id = Body::specimen;
+                    mesh.cells.push_back(cell);
+                    mesh.grain_of_cell.push_back(piece.grain);
+                    quads.push_back({{mesh.vertices[c],
+                                      mesh.vertices[m_rp],
+                                      mesh.vertices[m_pq],
+                                      mesh.vertices[base + p]}});
+                    // The boundary segment p → q (boundary points are
+                    // consecutive counter-clockwise) gives two lines, each
+                    // from the midpoint to its corner.
+                    if (p < nb && q < nb && q == (p + 1) % nb)
+                      for (const unsigned int corner : {p, q})
+                        {
+                          CellData<1> line;
+                          line.vertices    = {m_pq, base + corner};
+                          line.boundary_id = segment_id[p];
+                          mesh.boundary.boundary_lines.push_back(line);
+                        }
+                  }
+              }
+          }
+      }
     } // namespace
 
     std::vector<Point<2>>
@@ -1335,6 +1436,13 @@ namespace GrainShear
       PolycrystalMesh mesh;
       mesh.n_grains = tessellation.n_grains;
       std::vector<std::array<Point<2>, 4>> quads;
+      if (prm.mesh_algorithm == "split triangles")
+        split_triangles(tessellation,
+                        triangle_side_over_element_size * 1e-6 *
+                          prm.element_size_um,
+                        mesh,
+                        quads);
+      else
       for (const Tessellation::Piece &piece : tessellation.pieces)
         {
           // Boundary points (star_boundary): spoke ends ("shared": joined to
@@ -1384,7 +1492,10 @@ namespace GrainShear
         }
       mesh.quality   = shape_quality(quads);
       const double h = 1e-6 * prm.element_size_um;
-      while (mesh.quality.max_h / std::pow(2., mesh.global_refinements) > h)
+      // The split-triangles cells are already at their size (mean h_k ≈ h,
+      // a few above it); the split-grains cells are refined until none is.
+      while (prm.mesh_algorithm == "split grains" &&
+             mesh.quality.max_h / std::pow(2., mesh.global_refinements) > h)
         ++mesh.global_refinements;
 
       // The cells after global_refinements uniform refinements: with straight

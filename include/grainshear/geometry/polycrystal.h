@@ -62,6 +62,11 @@ namespace GrainShear
       std::string seeds_file = "";
       /// Q_shape below which the mesh is refused (Eq. 7, C = 16).
       double min_shape_quality = 0.25;
+      /// "split triangles": each grain piece triangulated at side 2.5 h,
+      /// each triangle split into three quads (cells near h everywhere);
+      /// "split grains": each piece split at its centroid into one quad per
+      /// corner, then refined uniformly until no cell exceeds h.
+      std::string mesh_algorithm = "split triangles";
 
       void
       declare(dealii::ParameterHandler &prm);
@@ -245,9 +250,16 @@ namespace GrainShear
       ShapeQuality refined_quality;
     };
 
+    /// Side of the triangles of the "split triangles" mesh over the element
+    /// size h: a triangle of side a splits into three quads with mean edge
+    /// length P / 4 = 0.394 a (equilateral), so 2.5 gives cells of mean
+    /// size h, and area 0.90 h² each.
+    constexpr double triangle_side_over_element_size = 2.5;
+
     /**
      * The coarse mesh of @p tessellation (material_id Body::specimen), its
-     * quality, and the number of uniform refinements for the element size.
+     * quality, and the number of uniform refinements for the element size
+     * (always 0 with Mesh algorithm = split triangles).
      * Throws, naming the parameter "Geometry/Polycrystal/Minimum shape
      * quality", if the smallest Q_shape is below it, and if any cell corner
      * has a non-positive Jacobian.
