@@ -11,7 +11,7 @@
 //   coarse mesh collapses grain-boundary edges shorter than h (Geometry/
 //   Polycrystal/Minimum edge length = 1 h), so it lacks 16
 //   short boundaries the fine one has (84 against 100), and its
-//   length-weighted mean T_max differs by that (measured 1.1 %);
+//   length-weighted mean T_max differs by that (measured 1.2 %);
 // - Strength field = facet (the default): a boundary has several draws (one
 //   per facet), different at h and h/2: the field changes with the mesh
 //   (most boundaries differ), though its length-weighted mean stays near the

@@ -14,19 +14,21 @@
 //     (mean over 2-4 ns) within E/(k0 d), and the whole 6 ns: for every t,
 //     the intrinsic history somewhere in [t, t (1 + E/(k0 d))] (delayed by
 //     at most the compliance) comes within E/(k0 d) of the plateau of the
-//     extrinsic v(t) (measured: 0.71 % of the plateau). Without compliance the extrinsic arrival is that of the
-//     structured specimen without grain boundaries (within one time step,
-//     measured 4.6 ps of 6.6 ps: 0.12 % of 2H/c1; the meshes differ). The
-//     time step: the extrinsic run has the bulk step (safety 0.5 x the
-//     smallest transit time), the intrinsic one is lowered by the springs
-//     (measured ratio 3.8).
+//     extrinsic v(t) (measured: 0.46 % of the plateau). Without compliance the
+//     extrinsic arrival is that of the structured specimen without grain
+//     boundaries, up to the difference of the two meshes: within half the
+//     compliance bound, E/(k0 d) 2H/c1 / 2 = 18 ps (measured 11 ps, 0.30 % of
+//     2H/c1, against 33 ps for the intrinsic run). The time step: the
+//     extrinsic run has the bulk step (safety 0.5 x the smallest transit
+//     time), the intrinsic one is lowered by the springs (measured ratio
+//     2.7).
 // (b) Spall, V0 = 50 m/s, Weibull strengths of the paper's modulus m = 3
 //     (scales T0 = 0.5 GPa, K0 = 1.7 MPa m^1/2), free top and bottom, six
 //     strength seeds: the failed fraction of the grain-boundary length after
 //     6 ns. The tolerance is the ensemble's: sigma, the standard deviation
-//     of the intrinsic failed fraction over the seeds (measured 0.009, 11 %
+//     of the intrinsic failed fraction over the seeds (measured 0.007, 8 %
 //     of the mean). Checked: for each seed the extrinsic fraction lies within
-//     2 sigma of the intrinsic one (measured: within 0.45 sigma), the two
+//     2 sigma of the intrinsic one (measured: within 0.55 sigma), the two
 //     ensemble means within 2 standard errors (2 sigma/sqrt 6), and every
 //     extrinsic run balances its energy to 1.5 % of E0 = rho_c L H V0^2/2 as
 //     the intrinsic spall of polycrystal_solver does.
@@ -109,9 +111,9 @@ main(int argc, char **argv)
                   << (std::abs(p_e / p_i - 1) < bound)
                   << ", whole history within the delay and amplitude bounds: "
                   << (worst_v < bound * p_i) << std::endl;
-  dealii::deallog << "wave: extrinsic arrival within one time step of the "
+  dealii::deallog << "wave: extrinsic arrival within E/(k0 d) H/c1 of the "
                      "structured specimen's: "
-                  << (std::abs(t_e - t_s) < dt_e.dt) << std::endl;
+                  << (std::abs(t_e - t_s) < 0.5 * bound * transit) << std::endl;
   const double bulk = 0.5 * dt_e.transit; // Safety factor 0.5
   dealii::deallog << "time step: extrinsic = the bulk step: "
                   << (std::abs(dt_e.dt / bulk - 1) < 1e-12 && !dt_e.cohesive_limited)

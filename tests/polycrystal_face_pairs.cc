@@ -6,8 +6,10 @@
 //     two columns (3 µm, across the periodic boundary) and y = 1, 2 (2 x 4 µm),
 //     total 14 µm. Each rectangle edge is split at its midpoint, so the coarse
 //     mesh has 3 x 2 + 3 x 2 + 2 x 2 x 2 = 20 pairs, 6 of them periodic, and
-//     each uniform refinement doubles them: 40 (12), 80 (24).
-// (2) Random, regularized tessellation (L = 12, H = 10, d = 2 µm): the paired
+//     each uniform refinement doubles them: 40 (12), 80 (24). (Mesh
+//     algorithm = split grains, whose midpoint splits this count assumes.)
+// (2) Random, regularized tessellation (L = 12, H = 10, d = 2 µm, the default
+//     split-triangles mesh): the paired
 //     length equals the grain-boundary length summed over the polygons (to
 //     1e-12 relative), on the coarse mesh and after 1 and 2 refinements.
 // (3) The same mesh with the cells of grain 0 refined once more: the faces of
@@ -113,6 +115,7 @@ main(int argc, char **argv)
     PolycrystalParameters prm;
     prm.seeds_file             = "lattice.txt";
     prm.lloyd_iterations       = 0;
+    prm.mesh_algorithm         = "split grains"; // the midpoint count above
     const Tessellation    tess = make_tessellation(prm, 4e-6, 0., 3e-6);
     const PolycrystalMesh mesh = make_polycrystal_mesh(tess, prm);
     deallog << "lattice: grains " << tess.n_grains << ", pieces "

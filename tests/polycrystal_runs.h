@@ -1,6 +1,6 @@
 // The polycrystal specimen runs of polycrystal_solver and
 // polycrystal_extrinsic: no flyer, L = 8 um periodic, H = 20 um, 40 Voronoi
-// grains of d = 2 um (seed 1, polycrystal element size 1 um) moving at V0
+// grains of d = 2 um (seed 1, polycrystal element size 0.5 um) moving at V0
 // onto an elastic steel target layer (H1 = 5 um) through a frictionless
 // contact interface; isotropic ceramic, free specimen top, heat off.
 #ifndef grainshear_tests_polycrystal_runs_h
@@ -36,7 +36,7 @@ namespace GrainShearTests
          "  set Specimen mesh = "
       << specimen_mesh
       << "\n end\n subsection Polycrystal\n  set Mean grain size = 2\n"
-         "  set Element size = 1\n  set Seed = 1\n end\nend\n"
+         "  set Element size = 0.5\n  set Seed = 1\n end\nend\n"
          "subsection Materials\n subsection Ceramic\n  set Model = isotropic\n"
          " end\n subsection Grain boundaries\n"
          "  set Strength distribution = fixed\n  set Maximum traction = "

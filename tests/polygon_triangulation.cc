@@ -7,8 +7,9 @@
 // (2) A regular hexagon of side a meshed at side a: Euler's formula
 //     T = B + 2 I − 2 with B = 6 and the target T = area / (√3/4 a²) = 6 asks
 //     for one interior point, so the result is the six equilateral triangles
-//     around the centre: interior point at the centre (to 1e-6 a), smallest
-//     angle 60° (to 1e-4°).
+//     around the centre: interior point at the centre and smallest angle 60°,
+//     to the truss smoothing's convergence (moves below 1e-3 a per
+//     iteration): within 1e-2 a and 1°.
 // (3) Random convex polygons (convex hulls of random points, edges split at
 //     side 0.4): the triangles are counter-clockwise, tile the polygon (sum of
 //     areas = polygon area to 1e-12 relative), use every boundary point, keep
@@ -98,12 +99,12 @@ main()
     for (unsigned int k = 0; k < 6; ++k)
       hexagon.emplace_back(std::cos(k * M_PI / 3), std::sin(k * M_PI / 3));
     const PolygonTriangulation t = triangulate_convex_polygon(hexagon, 1.);
-    deallog << "hexagon: " << t.points.size() - 6 << " interior point(s) at "
-            << (t.points.size() == 7 && t.points[6].norm() < 1e-6 ? "the centre" :
-                                                                   "elsewhere")
-            << ", " << t.triangles.size()
-            << " triangles, smallest angle 60 deg to 1e-4: "
-            << (std::abs(t.min_angle * 180 / M_PI - 60) < 1e-4 ? "yes" : "no")
+    const bool one = t.points.size() == 7;
+    deallog << "hexagon: " << t.points.size() - 6 << " interior point(s), "
+            << t.triangles.size() << " triangles; centre within 1e-2 a: "
+            << (one && t.points[6].norm() < 1e-2 ? "yes" : "no")
+            << ", smallest angle within 1 deg of 60: "
+            << (std::abs(t.min_angle * 180 / M_PI - 60) < 1 ? "yes" : "no")
             << std::endl;
   }
 

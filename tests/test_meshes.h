@@ -47,7 +47,9 @@ namespace GrainShearTests
   /// Two grains from seeds (0, 5) and (10, 5) µm in a 20 x 10 µm specimen
   /// (grain boundaries x = 5, 15 µm and none else): its tessellation and
   /// mesh, the triangulation made periodic in x (connectivity only) and
-  /// refined twice.
+  /// refined twice. The grains are split at their centroids (Mesh algorithm
+  /// = split grains): the rectangles give the regular face counts that the
+  /// tests using this mesh check by hand.
   struct TwoGrains
   {
     GrainShear::Geometry::PolycrystalParameters parameters;
@@ -66,6 +68,7 @@ namespace GrainShearTests
     TwoGrains two;
     two.parameters.seeds_file       = "two_grains.txt";
     two.parameters.lloyd_iterations = 0;
+    two.parameters.mesh_algorithm   = "split grains";
     two.tessellation =
       Geometry::make_tessellation(two.parameters, 20e-6, 0., 10e-6);
     two.mesh = Geometry::make_polycrystal_mesh(two.tessellation, two.parameters);

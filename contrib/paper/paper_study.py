@@ -68,13 +68,13 @@ def steel(**values):
 
 
 def polycrystal(t_max=None):
-    """A cracking polycrystal specimen (2 µm grains, 1 µm elements, the
+    """A cracking polycrystal specimen (2 µm grains, 0.5 µm elements, the
     extrinsic grain boundaries: the bulk time step), Weibull T_max of scale
     t_max (GPa; Sec. 3.2.3 uses 0.1, 1, 10) or the default 5 GPa."""
     text = ("subsection Geometry\n  subsection Stack\n"
             "    set Specimen mesh = polycrystal\n  end\n"
             "  subsection Polycrystal\n    set Mean grain size = 2\n"
-            "    set Element size = 1\n  end\nend\n"
+            "    set Element size = 0.5\n  end\nend\n"
             "subsection Materials\n  subsection Grain boundaries\n"
             "    set Activation = extrinsic\n")
     if t_max is not None:

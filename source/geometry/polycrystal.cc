@@ -52,11 +52,13 @@ namespace GrainShear
                         Patterns::Integer(0, 1000));
       prm.add_parameter("Element size",
                         element_size_um,
-                        "h: largest element size h_k = P_k / 4 (P_k the "
-                        "perimeter of cell k, doc/polycrystal.md) wanted in "
-                        "the specimen after refinement (µm); it sets the "
-                        "number of uniform refinements of the grain mesh. "
-                        "Full-scale 7-1025 specimen: 0.5.",
+                        "h: element size h_k = P_k / 4 (P_k the perimeter "
+                        "of cell k, doc/polycrystal.md) of the specimen (µm). "
+                        "Mesh algorithm = split triangles: the mean h_k (the "
+                        "triangles have side 2.5 h; the largest cells reach "
+                        "about 1.8 h); split grains: the largest h_k after "
+                        "the uniform refinements it sets. Full-scale 7-1025 "
+                        "specimen: 0.5.",
                         Patterns::Double(1e-4));
       prm.add_parameter("Minimum edge length",
                         min_edge_length_ratio,

@@ -51,14 +51,24 @@ namespace GrainShear
       if (interval <= 0)
         return;
       const double wall = elapsed();
-      if (!estimated && time > 0 && (wall >= 1. || step >= 200))
+      if (warmup_step == 0 && step > 0)
         {
-          estimated = true;
-          out << "Time to solution: " << step << " steps in "
-              << std::setprecision(3) << wall << " s ("
-              << 1e3 * wall / step << " ms per step); the whole run, about "
-              << std::fixed << std::setprecision(0) << step * end_time / time
-              << " steps, will take about " << readable(wall * end_time / time)
+          warmup_step = step;
+          warmup_wall = wall;
+        }
+      const unsigned int warm = step - warmup_step;
+      if (!estimated && warmup_step > 0 && time > 0 &&
+          ((warm >= 5 && wall - warmup_wall >= 1.) || warm >= 200))
+        {
+          estimated                = true;
+          const double per_step    = (wall - warmup_wall) / warm;
+          const double total_steps = step * end_time / time;
+          out << "Time to solution: " << warm << " steps in "
+              << std::setprecision(3) << wall - warmup_wall << " s ("
+              << 1e3 * per_step << " ms per step); the whole run, about "
+              << std::fixed << std::setprecision(0) << total_steps
+              << " steps, will take about "
+              << readable(wall + per_step * (total_steps - step))
               << std::defaultfloat << std::endl;
         }
       if (wall - last_print < interval)

@@ -54,7 +54,8 @@ namespace GrainShear
       unsigned int seed = 1;
       /// Lloyd iterations: each moves every seed to its cell's centroid.
       unsigned int lloyd_iterations = 20;
-      /// h: largest element size h_k = P_k / 4 wanted after refinement (µm).
+      /// h: element size h_k = P_k / 4 (µm): the mean with split
+      /// triangles, the largest after refinement with split grains.
       double element_size_um = 0.5;
       /// Grain-boundary edges shorter than this times h are collapsed.
       double min_edge_length_ratio = 1.;

@@ -11,10 +11,13 @@ namespace GrainShear
     /**
      * A progress line at a wall-clock interval: simulated time, steps, wall
      * time and the estimated time left (from the mean wall time per
-     * simulated microsecond so far). Once, after a warm-up (1 s of wall
-     * time or 200 steps), the time to solution: the wall time per step and
-     * what the whole run will take, so that a user sees at once whether a
-     * run takes minutes or days (what limits Δt is printed at setup).
+     * simulated microsecond so far). Once, after a warm-up (at least 5
+     * steps and 1 s of wall time, or 200 steps, counted from the end of the
+     * first step so that the fields written at t = 0 and the first step's
+     * one-time costs do not count), the time to solution: the wall time per
+     * step and what the whole run will take, so that a user sees at once
+     * whether a run takes minutes or days (what limits Δt is printed at
+     * setup).
      */
     class Progress
     {
@@ -38,6 +41,10 @@ namespace GrainShear
       const std::chrono::steady_clock::time_point start;
       double                                      last_print = 0;
       bool                                        estimated  = false;
+      /// Wall time and step at the end of the first step (the warm-up's
+      /// start); step 0 until then.
+      double       warmup_wall = 0;
+      unsigned int warmup_step = 0;
     };
   } // namespace Output
 } // namespace GrainShear
