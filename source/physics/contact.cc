@@ -93,7 +93,9 @@ namespace GrainShear
                         "A run stops (after writing its fields) when a node "
                         "is left deeper than this in the other surface after "
                         "the correction, relative to Geometry/Stack/Element "
-                        "size (dimensionless).",
+                        "size for the contact interfaces and to Geometry/"
+                        "Polycrystal/Element size for the crack faces "
+                        "(dimensionless).",
                         Patterns::Double(0., 10.));
       prm.add_parameter("Debug log",
                         debug_log,
