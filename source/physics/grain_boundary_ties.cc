@@ -565,6 +565,23 @@ namespace GrainShear
       double              uk[8];
       FacetKinematics     kin;
       const unsigned int  n_clusters = cluster_offsets.size() - 1;
+      // A point's energies and state counts.
+      const auto account = [&sums](const CohesiveTriangular::Output &out,
+                                   const Point                      &p) {
+        const double w = p.weight;
+        sums.stored_energy += out.stored_energy * w;
+        sums.dissipated_energy += out.dissipated_energy * w;
+        sums.friction_work += out.friction_work * w;
+        if (out.status == CohesiveTriangular::Status::softening)
+          sums.softening_length += w;
+        else if (out.status == CohesiveTriangular::Status::failed)
+          sums.failed_length += w;
+        if (p.e == 0)
+          {
+            sums.n_softening += out.status == CohesiveTriangular::Status::softening;
+            sums.n_failed += out.status == CohesiveTriangular::Status::failed;
+          }
+      };
       for (unsigned int c = 0; c < n_clusters; ++c)
         {
           label_groups(c);
@@ -576,25 +593,38 @@ namespace GrainShear
               const unsigned int *idx = &facet_indices[8 * p.facet];
               const double       *N   = facets[p.facet].shape.data();
               const double       *geo = facets[p.facet].geometry.data();
+              CohesiveExtrinsic::State start = state_old[q];
+              CohesiveTriangular::Output out;
+              // The tie traction of a tied point: its share of the group's
+              // tie forces (distribute_tie_forces()).
+              Tensor<1, 2> T;
+              if (start.mode == Mode::tied)
+                for (unsigned int comp = 0; comp < 2; ++comp)
+                  T[comp] = potential[2 * p.node[0] + comp] -
+                            potential[2 * p.node[1] + comp];
+              if (start.mode == Mode::tied &&
+                  extrinsic_law->holds(facet_law[p.facet], start, T.norm()))
+                {
+                  // Far from release in any direction: the point stays tied
+                  // and carries nothing. update() of a tied point reads no
+                  // jump, so skipping the kinematics changes no bit.
+                  extrinsic_law->update(facet_law[p.facet],
+                                        CohesiveTriangular::Input(),
+                                        start,
+                                        state_new[q],
+                                        out,
+                                        p.penalty);
+                  account(out, p);
+                  continue;
+                }
               for (unsigned int i = 0; i < 8; ++i)
                 uk[i] = u.local_element(idx[i]);
               facet_kinematics(uk, N, geo, kin);
               CohesiveTriangular::Input in;
               in.opening = kin.jump[p.e] * kin.n;
               in.slip    = kin.jump[p.e] * kin.t;
-
-              CohesiveExtrinsic::State start = state_old[q];
               if (start.mode == Mode::tied)
-                {
-                  // The tie traction of the point: its share of the group's
-                  // tie forces (distribute_tie_forces()).
-                  Tensor<1, 2> T;
-                  for (unsigned int comp = 0; comp < 2; ++comp)
-                    T[comp] = potential[2 * p.node[0] + comp] -
-                              potential[2 * p.node[1] + comp];
-                  extrinsic_law->release(facet_law[p.facet], in, T * kin.n, T * kin.t, start);
-                }
-              CohesiveTriangular::Output out;
+                extrinsic_law->release(facet_law[p.facet], in, T * kin.n, T * kin.t, start);
               extrinsic_law->update(
                 facet_law[p.facet], in, start, state_new[q], out, p.penalty);
               if (start.mode == Mode::opening && state_new[q].mode == Mode::tied)
@@ -624,18 +654,7 @@ namespace GrainShear
                           T[comp] * N[4 * p.e + 2 + a];
                       }
                 }
-              sums.stored_energy += out.stored_energy * w;
-              sums.dissipated_energy += out.dissipated_energy * w;
-              sums.friction_work += out.friction_work * w;
-              if (out.status == CohesiveTriangular::Status::softening)
-                sums.softening_length += w;
-              else if (out.status == CohesiveTriangular::Status::failed)
-                sums.failed_length += w;
-              if (p.e == 0)
-                {
-                  sums.n_softening += out.status == CohesiveTriangular::Status::softening;
-                  sums.n_failed += out.status == CohesiveTriangular::Status::failed;
-                }
+              account(out, p);
             }
         }
       sums.dissipated_energy += retie_dissipation;

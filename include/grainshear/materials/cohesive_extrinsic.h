@@ -141,6 +141,23 @@ namespace GrainShear
       strength(const CohesiveTriangular::Facet &facet, const State &s) const;
 
       /**
+       * Whether a tied point @p s holds for any tie traction of magnitude
+       * @p traction (Pa), whatever its direction: the effective traction
+       * is at most |T| max(1, δ_t/δ_n / ξ), here below strength(). A cheap
+       * test that spares the kinematics of most tied points.
+       */
+      bool
+      holds(const CohesiveTriangular::Facet &facet,
+            const State                     &s,
+            const double                     traction) const
+      {
+        return traction *
+                 std::max(1., law.parameters.critical_slip_ratio /
+                                law.parameters.xi) <
+               strength(facet, s);
+      }
+
+      /**
        * Release the tied point @p s if the tie traction (@p normal_traction,
        * @p tangential_traction, Pa) reaches strength(); @p jump is its
        * current jump (the reference of the new episode). Returns whether it
