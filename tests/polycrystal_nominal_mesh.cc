@@ -106,10 +106,9 @@ main(int argc, char **argv)
                 << (within ? "met" : "MISSED") << ", tiling and pairs exact "
                 << (exact ? "yes" : "NO") << "; split grains: transit "
                 << g.transit_ratio << ", cells " << g.cell_ratio
-                << " (steps x cells " << std::setprecision(2)
-                << (g.cell_ratio / g.transit_ratio) /
-                     (f.cell_ratio / f.transit_ratio)
-                << " times more)" << std::setprecision(3) << std::endl;
+                << " (element-steps " << (g.cell_ratio / g.transit_ratio) /
+                                           (f.cell_ratio / f.transit_ratio)
+                << " times more)" << std::endl;
       }
   deallog << (all ? "OK" : "FAILED") << std::endl;
 }

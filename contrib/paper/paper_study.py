@@ -17,9 +17,10 @@ alumina on 50 um steel, L = 60 um, V0 = 148 m/s, 18 degrees, mu = 0):
   fig5-polycrystal, fig12
          the same cell with a cracking polycrystal specimen (2 um grains,
          extrinsic grain boundaries, Weibull T_max of scale 5 GPa, or 0.1,
-         1 and 10 GPa for Fig. 12): about 15 000 cells and a step of
-         0.006 ns, hours per run to 1 us today (doc/paper.md); --end-time
-         gives a shorter look
+         1 and 10 GPa for Fig. 12): about 14 500 cells and a step of
+         0.0087 ns, about 20 minutes per run to 1 us on 2 ranks while few
+         facets fail, longer as the crack-face contact grows
+         (doc/paper.md); --end-time gives a shorter look
 
 Options:
   --end-time US   simulated time (default: the file's 1 us)
