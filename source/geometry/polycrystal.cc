@@ -95,6 +95,21 @@ namespace GrainShear
         "cell is below h, which leaves cells much smaller than h in small "
         "grains (time step several times shorter); kept for comparison.",
         Patterns::Selection("split triangles|split grains"));
+      prm.add_parameter(
+        "Microstructure file",
+        microstructure_file,
+        "Optional grain mesh to use instead of Voronoi grains: gmsh's MSH 2.2 "
+        "ASCII (Neper's output, or gmsh -format msh22), coordinates in µm in "
+        "the specimen frame covering [0, L] x [0, H] (y = 0 the specimen's "
+        "bottom face), periodic in x (the nodes on x = 0 and x = L at the "
+        "same heights), triangles and/or quadrilaterals with one physical tag "
+        "per grain. Each triangle is split into three quadrilaterals and each "
+        "quadrilateral into four (doc/polycrystal.md, 'Microstructure "
+        "files'), so the file's elements should be about 2.5 times the wanted "
+        "cell size. Empty: Voronoi grains from Seed or Seeds file (Mean grain "
+        "size, Lloyd iterations, Element size, Minimum edge length and Mesh "
+        "algorithm apply to those only).",
+        Patterns::Anything());
       prm.leave_subsection();
       prm.leave_subsection();
     }

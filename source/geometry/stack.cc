@@ -2,6 +2,7 @@
 
 #include <deal.II/grid/grid_generator.h>
 
+#include <grainshear/geometry/microstructure_file.h>
 #include <grainshear/geometry/polycrystal.h>
 #include <grainshear/geometry/roughness.h>
 #include <grainshear/geometry/stack.h>
@@ -521,7 +522,23 @@ namespace GrainShear
                                                        BoundaryId::target_top));
         }
       PolycrystalMesh grain_mesh;
-      if (grains)
+      if (grains && !polycrystal.microstructure_file.empty())
+        {
+          grain_mesh = read_microstructure_file(polycrystal.microstructure_file,
+                                                L,
+                                                H1 + lift_target,
+                                                H,
+                                                result.grain_label);
+          coarse.add_polycrystal(grain_mesh, stack.with_flyer);
+          std::ostringstream s;
+          s << std::setprecision(4) << "Polycrystal from "
+            << polycrystal.microstructure_file << ": " << grain_mesh.n_grains
+            << " grains, mean size " << 1e6 * std::sqrt(L * H / grain_mesh.n_grains)
+            << " µm, " << grain_mesh.cells.size() << " cells; Q_shape min "
+            << grain_mesh.quality.min << ", mean " << grain_mesh.quality.mean;
+          result.report.push_back(s.str());
+        }
+      else if (grains)
         {
           const auto tessellation =
             make_tessellation(polycrystal, L, H1 + lift_target, H);

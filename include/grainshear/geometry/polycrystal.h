@@ -68,6 +68,9 @@ namespace GrainShear
       /// "split grains": each piece split at its centroid into one quad per
       /// corner, then refined uniformly until no cell exceeds h.
       std::string mesh_algorithm = "split triangles";
+      /// Optional microstructure file (MSH 2.2, microstructure_file.h);
+      /// empty: Voronoi grains from the seeds.
+      std::string microstructure_file = "";
 
       void
       declare(dealii::ParameterHandler &prm);
