@@ -17,6 +17,13 @@
 //     the line or the position: MSH 4.1; a node outside the specimen; an
 //     element without a physical tag; a hole (one triangle missing); a node
 //     on x = L moved off its partner's height (not periodic).
+// (3) Labelled images of 4 x 4 pixels of 1 µm: the same four squares as
+//     text (2 x 2 blocks of one label each), refined once for the element
+//     size 0.5 µm: 64 cells, every grain 4 µm², 12 µm of grain boundary;
+//     a checkerboard of 16 labels as PGM (P2): every grain 1 µm², grain
+//     boundaries on x = 1, 2, 3 and x = 0 = L (16 µm) and y = 1, 2, 3
+//     (12 µm), 28 µm. Refused: a row with a missing pixel, non-square pixels
+//     (4 x 3 pixels on 4 x 4 µm).
 
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/tria.h>
@@ -102,7 +109,9 @@ namespace
   }
 
   void
-  report(const std::string &name, const PolycrystalMesh &mesh)
+  report(const std::string     &name,
+         const PolycrystalMesh &mesh,
+         const double           grain_area = 4e-12)
   {
     Triangulation<2> tria;
     create_polycrystal_triangulation(tria, mesh);
@@ -115,14 +124,15 @@ namespace
           coarse = coarse->parent();
         area[mesh.grain_of_cell[coarse->index()]] += cell->measure();
       }
-    bool areas = area.size() == 4;
+    bool areas = area.size() == mesh.n_grains;
     for (const auto &[grain, a] : area)
-      areas = areas && std::abs(a - 4e-12) < 1e-24;
+      areas = areas && std::abs(a - grain_area) < 1e-12 * grain_area;
     const GrainBoundaryTable table =
       find_grain_boundary_face_pairs(tria, mesh.grain_of_cell);
     deallog << name << ": " << mesh.n_grains << " grains, "
-            << tria.n_active_cells() << " cells, every grain 4 um^2: "
-            << (areas ? "yes" : "no") << ", paired grain-boundary length "
+            << tria.n_active_cells() << " cells, every grain "
+            << 1e12 * grain_area << " um^2: " << (areas ? "yes" : "no")
+            << ", paired grain-boundary length "
             << 1e6 * table.total_length << " um, unmatched "
             << 1e6 * table.unmatched_length << " um, convex "
             << (mesh.quality.min_corner_sine > 0 ? "yes" : "no") << std::endl;
@@ -142,7 +152,7 @@ main(int argc, char **argv)
   write("four.msh", format + names + nodes + elements(false, false));
   std::vector<std::uint64_t> labels;
   const PolycrystalMesh      from_file =
-    read_microstructure_file("four.msh", 4e-6, 0., 4e-6, labels);
+    read_microstructure_file("four.msh", 4e-6, 0., 4e-6, 0.5e-6, labels);
   report("file", from_file);
   deallog << "labels";
   for (const auto l : labels)
@@ -183,14 +193,14 @@ main(int argc, char **argv)
   const auto read = [](const std::string &name) {
     return [name]() {
       std::vector<std::uint64_t> l;
-      read_microstructure_file(name, 4e-6, 0., 4e-6, l);
+      read_microstructure_file(name, 4e-6, 0., 4e-6, 0.5e-6, l);
     };
   };
   std::string moved = nodes;
   moved.replace(moved.find("6 4 2 0"), 7, "6 4 2.5 0");
   std::string outside = nodes;
   outside.replace(outside.find("10 3 3 0"), 8, "10 3 5 0");
-  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+  std::vector<std::tuple<std::string, std::string, std::string>> cases = {
     {"v41.msh",
      "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n",
      "'v41.msh', line 2: MSH version '4.1'"},
@@ -206,6 +216,30 @@ main(int argc, char **argv)
     {"moved.msh",
      format + moved + elements(false, false),
      "not periodic in x: the node at y = 2.000000 µm on x = 0 has no partner"}};
+  // (3)
+  write("blocks.txt", "# 2 x 2 blocks\n3 3 4 4\n3 3 4 4\n1 1 2 2\n1 1 2 2\n");
+  report("blocks.txt",
+         read_microstructure_file("blocks.txt", 4e-6, 0., 4e-6, 0.5e-6, labels));
+  deallog << "labels";
+  for (const auto l : labels)
+    deallog << ' ' << l;
+  deallog << std::endl;
+  std::string checker = "P2\n# 16 grains\n4 4\n15\n";
+  for (unsigned int k = 0; k < 16; ++k)
+    checker += std::to_string(k) + (k % 4 == 3 ? "\n" : " ");
+  write("checker.pgm", checker);
+  report("checker.pgm",
+         read_microstructure_file("checker.pgm", 4e-6, 0., 4e-6, 1e-6, labels),
+         1e-12);
+  const std::vector<std::tuple<std::string, std::string, std::string>>
+    image_cases = {{"ragged.txt",
+                    "1 1 2 2\n1 1 2\n3 3 4 4\n3 3 4 4\n",
+                    "'ragged.txt': image row 2 has 3 pixels, the first row 4"},
+                   {"flat.txt",
+                    "1 1 2 2\n1 1 2 2\n3 3 4 4\n",
+                    "4 x 3 pixels on a 4.000000 x 4.000000 µm specimen are "
+                    "not square"}};
+  cases.insert(cases.end(), image_cases.begin(), image_cases.end());
   for (const auto &[name, text, expected] : cases)
     {
       write(name, text);

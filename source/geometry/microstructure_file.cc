@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <cstdlib>
 #include <sstream>
 
 namespace GrainShear
@@ -75,12 +76,15 @@ namespace GrainShear
       };
     } // namespace
 
+    namespace
+    {
+    /// The MSH 2.2 reader (read_microstructure_file()).
     PolycrystalMesh
-    read_microstructure_file(const std::string          &file_name,
-                             const double                L,
-                             const double                y0,
-                             const double                H,
-                             std::vector<std::uint64_t> &labels)
+    read_msh(const std::string          &file_name,
+             const double                L,
+             const double                y0,
+             const double                H,
+             std::vector<std::uint64_t> &labels)
     {
       LineReader reader(file_name);
       std::map<unsigned long, unsigned int> node_of_id;
@@ -386,6 +390,188 @@ namespace GrainShear
                   ExcMessage(file + ": a cell has a non-positive Jacobian "
                              "(an element is not convex)."));
       return mesh;
+    }
+
+    /// The labelled-image reader (read_microstructure_file()).
+    PolycrystalMesh
+    read_label_image(const std::string          &file_name,
+                     const double                L,
+                     const double                y0,
+                     const double                H,
+                     const double                element_size,
+                     std::vector<std::uint64_t> &labels)
+    {
+      LineReader reader(file_name);
+      const std::string file = "Microstructure file '" + file_name + "'";
+      // Tokens after the PGM header or the whole text; '#' starts a comment.
+      std::vector<std::vector<unsigned long>> rows;
+      bool         pgm = false;
+      unsigned int width = 0, height = 0, header = 0;
+      while (reader.more())
+        {
+          std::string line = reader.next("the pixels");
+          line             = line.substr(0, line.find('#'));
+          std::istringstream s(line);
+          std::string        token;
+          std::vector<unsigned long> row;
+          while (s >> token)
+            {
+              if (rows.empty() && row.empty() && header == 0 && token == "P2")
+                {
+                  pgm    = true;
+                  header = 1;
+                  continue;
+                }
+              char         *end;
+              const unsigned long v = std::strtoul(token.c_str(), &end, 10);
+              AssertThrow(*end == 0 && token[0] != '-',
+                          ExcMessage(reader.where() + ": '" + token +
+                                     "' is not a grain label (a non-negative "
+                                     "integer)."));
+              if (pgm && header < 4) // width, height, maxval
+                {
+                  if (header == 1)
+                    width = v;
+                  else if (header == 2)
+                    height = v; // header 3: the maximum gray value, unused
+                  ++header;
+                  continue;
+                }
+              row.push_back(v);
+            }
+          if (!row.empty())
+            rows.push_back(row);
+        }
+      if (pgm)
+        {
+          // PGM rows may wrap: regroup the values by the image width.
+          std::vector<unsigned long> all;
+          for (const auto &r : rows)
+            all.insert(all.end(), r.begin(), r.end());
+          AssertThrow(header == 4 && width > 0 &&
+                        all.size() == std::size_t(width) * height,
+                      ExcMessage(file + ": a PGM (P2) image of " +
+                                 std::to_string(width) + " x " +
+                                 std::to_string(height) + " pixels needs as "
+                                 "many values; it has " +
+                                 std::to_string(all.size()) + "."));
+          rows.assign(height, {});
+          for (unsigned int j = 0; j < height; ++j)
+            rows[j].assign(all.begin() + j * width, all.begin() + (j + 1) * width);
+        }
+      AssertThrow(!rows.empty(), ExcMessage(file + ": no pixels."));
+      const unsigned int nx = rows[0].size(), ny = rows.size();
+      for (unsigned int j = 0; j < ny; ++j)
+        AssertThrow(rows[j].size() == nx,
+                    ExcMessage(file + ": image row " + std::to_string(j + 1) +
+                               " has " + std::to_string(rows[j].size()) +
+                               " pixels, the first row " + std::to_string(nx) +
+                               "."));
+      const double dx = L / nx, dy = H / ny;
+      AssertThrow(std::abs(dx / dy - 1) < 1e-6,
+                  ExcMessage(file + ": " + std::to_string(nx) + " x " +
+                             std::to_string(ny) + " pixels on a " +
+                             std::to_string(1e6 * L) + " x " +
+                             std::to_string(1e6 * H) +
+                             " µm specimen are not square (pixel " +
+                             std::to_string(1e6 * dx) + " x " +
+                             std::to_string(1e6 * dy) + " µm)."));
+
+      // Grain of pixel (i, j), j counted from the bottom (image rows run
+      // from the top).
+      std::map<unsigned long, unsigned int> grain_of_label;
+      labels.clear();
+      std::vector<unsigned int> grain(nx * ny);
+      for (unsigned int j = 0; j < ny; ++j)
+        for (unsigned int i = 0; i < nx; ++i)
+          {
+            const unsigned long label = rows[ny - 1 - j][i];
+            const auto g = grain_of_label.emplace(label, labels.size());
+            if (g.second)
+              labels.push_back(label);
+            grain[j * nx + i] = g.first->second;
+          }
+
+      PolycrystalMesh mesh;
+      mesh.n_grains = labels.size();
+      std::map<std::tuple<unsigned int, unsigned int, unsigned int>, unsigned int>
+           vertex_of;
+      const auto vertex = [&](const unsigned int g, const unsigned int i,
+                              const unsigned int j) {
+        const auto it = vertex_of.emplace(std::make_tuple(g, i, j),
+                                          mesh.vertices.size());
+        if (it.second)
+          mesh.vertices.emplace_back(i * dx, y0 + j * dy);
+        return it.first->second;
+      };
+      std::vector<std::array<Point<2>, 4>> quads;
+      for (unsigned int j = 0; j < ny; ++j)
+        for (unsigned int i = 0; i < nx; ++i)
+          {
+            const unsigned int g = grain[j * nx + i];
+            CellData<2>        cell;
+            cell.vertices = {vertex(g, i, j),
+                             vertex(g, i + 1, j),
+                             vertex(g, i, j + 1),
+                             vertex(g, i + 1, j + 1)};
+            cell.material_id = Body::specimen;
+            mesh.cells.push_back(cell);
+            mesh.grain_of_cell.push_back(g);
+            quads.push_back({{mesh.vertices[cell.vertices[0]],
+                              mesh.vertices[cell.vertices[1]],
+                              mesh.vertices[cell.vertices[2]],
+                              mesh.vertices[cell.vertices[3]]}});
+            // Left and bottom edges of the pixel: a side of the specimen, or
+            // a grain boundary to the neighbour (the left neighbour of the
+            // first column is the last one, across x = 0 = L).
+            const auto line = [&](const unsigned int a, const unsigned int b,
+                                  const types::boundary_id id) {
+              CellData<1> l;
+              l.vertices    = {a, b};
+              l.boundary_id = id;
+              mesh.boundary.boundary_lines.push_back(l);
+            };
+            const unsigned int west = grain[j * nx + (i + nx - 1) % nx];
+            if (i == 0)
+              line(cell.vertices[0], cell.vertices[2], BoundaryId::left);
+            else if (west != g)
+              line(cell.vertices[0], cell.vertices[2], grain_boundary_id);
+            if (i == nx - 1)
+              line(cell.vertices[1], cell.vertices[3], BoundaryId::right);
+            else if (grain[j * nx + i + 1] != g)
+              line(cell.vertices[1], cell.vertices[3], grain_boundary_id);
+            if (j == 0)
+              line(cell.vertices[0], cell.vertices[1], BoundaryId::bottom);
+            else if (grain[(j - 1) * nx + i] != g)
+              line(cell.vertices[0], cell.vertices[1], grain_boundary_id);
+            if (j == ny - 1)
+              line(cell.vertices[2], cell.vertices[3], BoundaryId::top);
+            else if (grain[(j + 1) * nx + i] != g)
+              line(cell.vertices[2], cell.vertices[3], grain_boundary_id);
+          }
+      mesh.quality = shape_quality(quads);
+      // Square pixels refined uniformly until no cell exceeds the element
+      // size (every refinement keeps Q_shape = 1).
+      while (element_size > 0 &&
+             dx / std::pow(2., mesh.global_refinements) > element_size * (1 + 1e-9))
+        ++mesh.global_refinements;
+      mesh.refined_quality = mesh.quality;
+      return mesh;
+    }
+    } // namespace
+
+    PolycrystalMesh
+    read_microstructure_file(const std::string          &file_name,
+                             const double                L,
+                             const double                y0,
+                             const double                H,
+                             const double                element_size,
+                             std::vector<std::uint64_t> &labels)
+    {
+      const bool msh = file_name.size() >= 4 &&
+                       file_name.compare(file_name.size() - 4, 4, ".msh") == 0;
+      return msh ? read_msh(file_name, L, y0, H, labels) :
+                   read_label_image(file_name, L, y0, H, element_size, labels);
     }
   } // namespace Geometry
 } // namespace GrainShear

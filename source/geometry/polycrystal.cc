@@ -98,17 +98,22 @@ namespace GrainShear
       prm.add_parameter(
         "Microstructure file",
         microstructure_file,
-        "Optional grain mesh to use instead of Voronoi grains: gmsh's MSH 2.2 "
-        "ASCII (Neper's output, or gmsh -format msh22), coordinates in µm in "
-        "the specimen frame covering [0, L] x [0, H] (y = 0 the specimen's "
-        "bottom face), periodic in x (the nodes on x = 0 and x = L at the "
-        "same heights), triangles and/or quadrilaterals with one physical tag "
-        "per grain. Each triangle is split into three quadrilaterals and each "
-        "quadrilateral into four (doc/polycrystal.md, 'Microstructure "
-        "files'), so the file's elements should be about 2.5 times the wanted "
-        "cell size. Empty: Voronoi grains from Seed or Seeds file (Mean grain "
-        "size, Lloyd iterations, Element size, Minimum edge length and Mesh "
-        "algorithm apply to those only).",
+        "Optional microstructure to use instead of Voronoi grains "
+        "(doc/polycrystal.md, 'Microstructure files'). A name ending in .msh: "
+        "gmsh's MSH 2.2 ASCII (Neper's output, or gmsh -format msh22), "
+        "coordinates in µm in the specimen frame covering [0, L] x [0, H] "
+        "(y = 0 the specimen's bottom face), periodic in x (the nodes on "
+        "x = 0 and x = L at the same heights), triangles and/or "
+        "quadrilaterals with one physical tag per grain; each triangle is "
+        "split into three quadrilaterals and each quadrilateral into four, so "
+        "the file's elements should be about 2.5 times the wanted cell size. "
+        "Any other name: a labelled image spanning the specimen with square "
+        "pixels, one grain label (non-negative integer) per pixel, as text "
+        "(one image row per line, the top row first) or as ASCII PGM (P2); "
+        "each pixel is a cell, refined until no cell exceeds Element size. "
+        "Empty: Voronoi grains from Seed or Seeds file (Mean grain size, "
+        "Lloyd iterations, Minimum edge length and Mesh algorithm apply to "
+        "those only).",
         Patterns::Anything());
       prm.leave_subsection();
       prm.leave_subsection();

@@ -528,6 +528,7 @@ namespace GrainShear
                                                 L,
                                                 H1 + lift_target,
                                                 H,
+                                                1e-6 * polycrystal.element_size_um,
                                                 result.grain_label);
           coarse.add_polycrystal(grain_mesh, stack.with_flyer);
           std::ostringstream s;

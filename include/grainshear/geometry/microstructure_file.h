@@ -16,7 +16,7 @@ namespace GrainShear
      * generated from Voronoi seeds (Geometry/Polycrystal/Microstructure
      * file; doc/polycrystal.md, "Microstructure files").
      *
-     * Format: gmsh's MSH 2.2 ASCII (what Neper writes, and gmsh with
+     * MSH format (a name ending in ".msh"): gmsh's MSH 2.2 ASCII (what Neper writes, and gmsh with
      * `-format msh22`), in µm, in the specimen's own frame: the mesh covers
      * [0, L] x [0, H] exactly, y = 0 is the specimen's bottom face. Its
      * triangles (type 2) and quadrilaterals (type 3) carry one physical tag
@@ -35,6 +35,17 @@ namespace GrainShear
      * first appearance; @p labels receives each grain's physical tag (the
      * grain's label for Strength field = grain boundary).
      *
+     * A file whose name does not end in ".msh" is a labelled image: one
+     * grain label (a non-negative integer) per pixel, either as text (one
+     * image row per line, the first line the top of the specimen, '#'
+     * starts a comment) or as an ASCII PGM image (P2; the gray value is the
+     * label). The image spans the specimen, with square pixels; each pixel
+     * is a cell, refined uniformly until no cell exceeds @p element_size
+     * (m). Pixels with the same label are one grain; the first and the last
+     * column are neighbours across x = 0 = L, so a grain there is welded
+     * and a boundary there is a grain boundary. The grain boundaries follow
+     * the pixel edges (a staircase; no smoothing).
+     *
      * Throws with the file name and the line, or the grain and the
      * position, for: a file that cannot be read, another MSH version, a
      * malformed or missing section, an element without a physical tag or
@@ -48,6 +59,7 @@ namespace GrainShear
                              const double                width,
                              const double                bottom,
                              const double                height,
+                             const double                element_size,
                              std::vector<std::uint64_t> &labels);
   } // namespace Geometry
 } // namespace GrainShear
