@@ -3,6 +3,8 @@
 #include <grainshear/materials/j2_thermoviscoplastic.h>
 #include <grainshear/materials/law_table.h>
 
+#include <fstream>
+
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -158,8 +160,20 @@ namespace GrainShear
         "Orientation",
         orientation,
         "random: each grain draws its orientation from the seed; "
-        "fixed: every grain uses Axis along z and Angle.",
-        Patterns::Selection("random|fixed"));
+        "fixed: every grain uses Axis along z and Angle; file: each grain "
+        "takes its orientation from Orientation file, by the label the "
+        "Geometry/Polycrystal/Microstructure file gives it.",
+        Patterns::Selection("random|fixed|file"));
+      prm.add_parameter(
+        "Orientation file",
+        orientation_file,
+        "For Orientation = file: one grain per line, 'label phi1 Phi phi2', "
+        "the grain's label in the microstructure file (physical tag or pixel "
+        "label) and its Bunge Euler angles (ZXZ, degrees, crystal axes "
+        "relative to the specimen frame with x, y in the plane and z out of "
+        "it, as EBSD and Neper write them); '#' starts a comment. Every grain "
+        "of the microstructure needs a line.",
+        Patterns::Anything());
       prm.add_parameter("Axis along z",
                         axis_along_z,
                         "Crystal axis lying along z (out of plane): 1, 2, 3 or "
@@ -221,7 +235,65 @@ namespace GrainShear
       o.angle = (ceramic.orientation == "random") ?
                   2. * M_PI * unit_uniform(h2) :
                   ceramic.angle_degrees * M_PI / 180.;
+      o.rotation = grain_rotation(o.axis_along_z, o.angle);
       return o;
+    }
+
+    Tensor<2, 3>
+    bunge_rotation(const double phi1, const double Phi, const double phi2)
+    {
+      const double c1 = std::cos(phi1), s1 = std::sin(phi1), c = std::cos(Phi),
+                   s = std::sin(Phi), c2 = std::cos(phi2), s2 = std::sin(phi2);
+      // g (specimen to crystal), rows = crystal axes in specimen coordinates.
+      const double g[3][3] = {{c1 * c2 - s1 * s2 * c, s1 * c2 + c1 * s2 * c, s2 * s},
+                              {-c1 * s2 - s1 * c2 * c, -s1 * s2 + c1 * c2 * c, c2 * s},
+                              {s1 * s, -c1 * s, c}};
+      Tensor<2, 3> R;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          R[i][j] = g[j][i];
+      return R;
+    }
+
+    std::map<std::uint64_t, GrainOrientation>
+    read_orientation_file(const std::string &file_name)
+    {
+      std::ifstream in(file_name);
+      AssertThrow(in,
+                  ExcMessage("Materials/Ceramic/Orientation file: cannot open '" +
+                             file_name + "'."));
+      std::map<std::uint64_t, GrainOrientation> result;
+      std::string                               line;
+      for (unsigned int number = 1; std::getline(in, line); ++number)
+        {
+          line = line.substr(0, line.find('#'));
+          if (line.find_first_not_of(" \t\r") == std::string::npos)
+            continue;
+          std::istringstream s(line);
+          std::uint64_t      label;
+          double             e[3];
+          std::string        rest;
+          AssertThrow((s >> label >> e[0] >> e[1] >> e[2]) && !(s >> rest),
+                      ExcMessage("Orientation file '" + file_name + "', line " +
+                                 std::to_string(number) +
+                                 ": expected 'label phi1 Phi phi2' (degrees), "
+                                 "got '" + line + "'."));
+          GrainOrientation o;
+          o.rotation = bunge_rotation(e[0] * M_PI / 180.,
+                                      e[1] * M_PI / 180.,
+                                      e[2] * M_PI / 180.);
+          // For the fields: the crystal axis nearest z, the angle of the next.
+          for (unsigned int k = 0; k < 3; ++k)
+            if (std::abs(o.rotation[2][k]) > std::abs(o.rotation[2][o.axis_along_z]))
+              o.axis_along_z = k;
+          const unsigned int next = (o.axis_along_z + 1) % 3;
+          o.angle = std::atan2(o.rotation[1][next], o.rotation[0][next]);
+          AssertThrow(result.emplace(label, o).second,
+                      ExcMessage("Orientation file '" + file_name + "', line " +
+                                 std::to_string(number) + ": grain " +
+                                 std::to_string(label) + " appears twice."));
+        }
+      return result;
     }
 
     namespace
@@ -303,6 +375,8 @@ namespace GrainShear
                                                       Kinematics::f_bar)
     {
       check_ceramic(ceramic);
+      if (ceramic.model == "anisotropic" && ceramic.orientation == "file")
+        orientation_of_label = read_orientation_file(ceramic.orientation_file);
       if (steel.model == "thermo-viscoplastic")
         {
           J2Thermoviscoplastic::Parameters p;
@@ -354,11 +428,27 @@ namespace GrainShear
         law_of_grain.resize(grain + 1, numbers::invalid_unsigned_int);
       if (law_of_grain[grain] == numbers::invalid_unsigned_int)
         {
-          const GrainOrientation o = grain_orientation(ceramic, grain);
-          law_of_grain[grain]      = laws.size();
+          GrainOrientation o;
+          if (ceramic.orientation == "file")
+            {
+              AssertThrow(grain < grain_labels.size(),
+                          ExcMessage("Materials/Ceramic/Orientation = file: "
+                                     "the grains have no labels (they need "
+                                     "Geometry/Polycrystal/Microstructure "
+                                     "file)."));
+              const auto it = orientation_of_label.find(grain_labels[grain]);
+              AssertThrow(it != orientation_of_label.end(),
+                          ExcMessage("Orientation file '" +
+                                     ceramic.orientation_file + "': no line for "
+                                     "grain " +
+                                     std::to_string(grain_labels[grain]) + "."));
+              o = it->second;
+            }
+          else
+            o = grain_orientation(ceramic, grain);
+          law_of_grain[grain] = laws.size();
           laws.emplace_back(std::make_unique<AnisotropicHencky>(
-            rotated_plane_strain_stiffness(
-              crystal_stiffness, grain_rotation(o.axis_along_z, o.angle)),
+            rotated_plane_strain_stiffness(crystal_stiffness, o.rotation),
             ceramic.density));
           orientations.push_back(o);
         }

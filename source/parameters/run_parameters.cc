@@ -61,6 +61,16 @@ namespace GrainShear
       stack.check();
       if (stack.specimen_mesh == "polycrystal")
         polycrystal.check();
+      AssertThrow(ceramic.orientation != "file" ||
+                    ceramic.model != "anisotropic" ||
+                    (stack.specimen_mesh == "polycrystal" &&
+                     !polycrystal.microstructure_file.empty()),
+                  ExcMessage("Materials/Ceramic/Orientation = file names "
+                             "grains by their labels in a microstructure "
+                             "file: set Geometry/Stack/Specimen mesh = "
+                             "polycrystal and Geometry/Polycrystal/"
+                             "Microstructure file, or choose random or "
+                             "fixed."));
       for (const auto &r : roughness)
         r.check();
     }

@@ -71,6 +71,7 @@ namespace GrainShear
       setup_couplings(grain_of_coarse);
 
       // Laws and densities per owned cell.
+      laws.set_grain_labels(mesh.grain_label);
       const unsigned int n_owned = dofs.active_cells.size();
       grain_of_cell.assign(n_owned, numbers::invalid_unsigned_int);
       law_of_cell.resize(n_owned);

@@ -6,6 +6,8 @@
 #include <grainshear/materials/bulk_law.h>
 #include <grainshear/materials/elastic_stiffness.h>
 
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,7 +63,10 @@ namespace GrainShear
       double density = 3980.; ///< ρ (kg/m^3); a choice, the paper gives none
       double youngs_modulus_GPa  = 380.; ///< E (GPa) for the isotropic option
       double poisson_ratio       = 0.22; ///< ν for the isotropic option
-      std::string  orientation   = "random"; ///< "random" per grain or "fixed"
+      /// "random" per grain, "fixed", or "file" (Orientation file)
+      std::string  orientation   = "random";
+      /// Grain label, then Bunge Euler angles φ1 Φ φ2 (degrees) per line.
+      std::string  orientation_file = "";
       std::string  axis_along_z  = "random"; ///< "1", "2", "3" or "random"
       double       angle_degrees = 0.;       ///< in-plane angle for "fixed"
       unsigned int seed          = 1; ///< seed of the random orientations
@@ -72,12 +77,36 @@ namespace GrainShear
       declare(dealii::ParameterHandler &prm);
     };
 
-    /// Orientation of one grain: crystal axis along z and in-plane angle (rad).
+    /// Orientation of one grain: crystal axis along z and in-plane angle
+    /// (rad); for a grain of an orientation file, the crystal axis nearest z
+    /// and the in-plane angle of the next one (what the fields show), and
+    /// its full rotation.
     struct GrainOrientation
     {
       unsigned int axis_along_z = 2;
       double       angle        = 0.;
+      /// Crystal axes to the global frame (column k = crystal axis k).
+      dealii::Tensor<2, 3> rotation;
     };
+
+    /**
+     * Rotation of Bunge Euler angles (φ1, Φ, φ2, rad), the ZXZ convention of
+     * texture analysis (EBSD, Neper): g = R_z(φ2) R_x(Φ) R_z(φ1) takes
+     * specimen to crystal coordinates, and its transpose, returned here,
+     * takes the crystal axes to the specimen frame (x, y in the plane of the
+     * simulation, z out of it).
+     */
+    dealii::Tensor<2, 3>
+    bunge_rotation(const double phi1, const double Phi, const double phi2);
+
+    /**
+     * Orientations by grain label from a file: one grain per line,
+     * "label phi1 Phi phi2" (Bunge Euler angles in degrees), '#' starts a
+     * comment. Throws naming the file and line on bad input or a repeated
+     * label.
+     */
+    std::map<std::uint64_t, GrainOrientation>
+    read_orientation_file(const std::string &file_name);
 
     /**
      * Orientation of grain @p grain_id: fixed, or drawn from a hash of
@@ -110,6 +139,14 @@ namespace GrainShear
       /// Index of the law of a cell (in the specimen or not) of grain @p grain.
       unsigned int
       law_index(const bool in_specimen, const unsigned int grain);
+
+      /// The label of every grain id (StackMesh::grain_label), by which an
+      /// orientation file names its grains.
+      void
+      set_grain_labels(const std::vector<std::uint64_t> &labels)
+      {
+        grain_labels = labels;
+      }
 
       const BulkLaw &
       law(const unsigned int index) const
@@ -148,6 +185,9 @@ namespace GrainShear
       const CeramicParameters               ceramic;
       std::vector<std::unique_ptr<BulkLaw>> laws;
       std::vector<GrainOrientation>         orientations;
+      /// Orientation = file: the file's orientations, and each grain's label.
+      std::map<std::uint64_t, GrainOrientation> orientation_of_label;
+      std::vector<std::uint64_t>                grain_labels;
       std::vector<unsigned int>             law_of_grain;
       VoigtStiffness                        crystal_stiffness;
       const ThermalProperties               steel_thermal, ceramic_thermal;
