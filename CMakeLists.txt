@@ -31,6 +31,10 @@ file(GLOB_RECURSE GRAINSHEAR_SOURCES CONFIGURE_DEPENDS
 add_library(grainshear_lib SHARED ${GRAINSHEAR_SOURCES})
 target_include_directories(grainshear_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(grainshear_lib)
+# std::sqrt and friends need not set errno (nothing reads it): the
+# lane-parallel kernels (materials/lanes.h) then compile to vector
+# instructions. Results are unchanged: this is not -ffast-math.
+target_compile_options(grainshear_lib PRIVATE -fno-math-errno)
 
 add_executable(grainshear ${CMAKE_SOURCE_DIR}/source/main.cc)
 target_compile_definitions(grainshear PRIVATE

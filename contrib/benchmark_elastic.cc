@@ -1,7 +1,8 @@
 // Benchmark: element-steps per second per core of the elastic explicit step,
 // for the internal-force kernel alone and for the whole step (kernel, ghost
-// exchange, compress, velocity/displacement updates), and the memory per
-// element. A fixed case: a 50 x 150 um stack of random anisotropic alumina
+// exchange, compress, velocity/displacement updates), each with the batched
+// and the scalar bulk kernel (Physics::BulkForce::Kernel) in the same run,
+// and the memory per element. A fixed case: a 50 x 150 um stack of random anisotropic alumina
 // grains between steel layers, h = 0.5 um (30 000 cells), absorbing top and
 // bottom. Run with 1 and 2 ranks (contrib/benchmark_elastic.sh). Prints
 // figures; it is not a test.
@@ -13,6 +14,7 @@
 #include <grainshear/parameters/run_parameters.h>
 #include <grainshear/solver/time_loop.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 
@@ -60,8 +62,23 @@ main(int argc, char **argv)
   };
   for (unsigned int s = 0; s < 20; ++s) // warm up caches and the allocator
     loop.advance();
-  const double kernel = seconds([&]() { loop.evaluate_bulk_kernel(); });
-  const double whole  = seconds([&]() { loop.advance(); });
+  // The kernel alone, batched (the default) and scalar
+  // (Physics::BulkForce::Kernel), alternating so that both see the same
+  // state of a shared machine; each the best of three repetitions.
+  using Kernel = GrainShear::Physics::BulkForce::Kernel;
+  double kernel = 1e300, kernel_scalar = 1e300;
+  for (unsigned int r = 0; r < 3; ++r)
+    {
+      loop.bulk_force().set_kernel(Kernel::batched);
+      kernel = std::min(kernel, seconds([&]() { loop.evaluate_bulk_kernel(); }));
+      loop.bulk_force().set_kernel(Kernel::scalar);
+      kernel_scalar =
+        std::min(kernel_scalar, seconds([&]() { loop.evaluate_bulk_kernel(); }));
+    }
+  loop.bulk_force().set_kernel(Kernel::scalar);
+  const double whole_scalar = seconds([&]() { loop.advance(); });
+  loop.bulk_force().set_kernel(Kernel::batched);
+  const double whole = seconds([&]() { loop.advance(); });
 
   const double cells = loop.n_cells();
   const double rss_per_cell =
@@ -74,9 +91,18 @@ main(int argc, char **argv)
   if (root)
     std::cout << "ranks " << n_ranks << ", cells " << cells << ", steps "
               << n_steps << "\n"
-              << "  kernel:     " << cells * n_steps / kernel / n_ranks / 1e6
+              << "  kernel, batched (" << GrainShear::Lanes::width
+              << " lanes): " << cells * n_steps / kernel / n_ranks / 1e6
               << " M element-steps/s per core\n"
-              << "  whole step: " << cells * n_steps / whole / n_ranks / 1e6
+              << "  kernel, scalar:  "
+              << cells * n_steps / kernel_scalar / n_ranks / 1e6
+              << " M element-steps/s per core\n"
+              << "  kernel ratio batched/scalar: " << kernel_scalar / kernel
+              << "\n"
+              << "  whole step, batched: " << cells * n_steps / whole / n_ranks / 1e6
+              << " M element-steps/s per core\n"
+              << "  whole step, scalar:  "
+              << cells * n_steps / whole_scalar / n_ranks / 1e6
               << " M element-steps/s per core\n"
               << "  memory:     " << rss_per_cell
               << " bytes/element resident (setup), " << table_bytes

@@ -12,6 +12,156 @@ namespace GrainShear
 {
   namespace Physics
   {
+    namespace
+    {
+      using Lanes::Double;
+      using LaneTensor = Tensor<2, 2, Double>;
+      constexpr unsigned int width = Lanes::width;
+      constexpr unsigned int n_q   = BulkForce::n_q;
+
+      /**
+       * The lane-parallel steps of one batch of the batched kernel, on the
+       * tables in the batched layout (BulkForce::lane_index()); @p g,
+       * @p g0 and @p jw point to the batch's gradients, centre gradients
+       * and JxW.
+       *
+       * deformation_gradients(): from the gathered displacements
+       * @p u_lanes (value i = 2 a + d of node a, component d, at
+       * u_lanes[i][lane]; zero in idle lanes, so their F is I), F at the
+       * points into @p in, or for F-bar F̄ (FBar::modify_deformation_gradients)
+       * and F_0, α_q into @p F0 and @p alpha.
+       */
+      GRAINSHEAR_LANE_TARGETS void
+      lane_deformation_gradients(const double u_lanes[8][width],
+                                 const double *g,
+                                 const double *g0,
+                                 const bool    f_bar,
+                                 Materials::LaneInput &in,
+                                 double                F0[4][width],
+                                 double                alpha[n_q][width])
+      {
+        Double u[8];
+        for (unsigned int i = 0; i < 8; ++i)
+          u[i] = Lanes::load(u_lanes[i]);
+        LaneTensor F[n_q];
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const double *gq = g + q * 8 * width;
+            Double        F00 = 1., F01 = 0., F10 = 0., F11 = 1.;
+            for (unsigned int a = 0; a < 4; ++a)
+              {
+                const Double gx = Lanes::load(gq + 2 * a * width),
+                             gy = Lanes::load(gq + (2 * a + 1) * width);
+                F00 += u[2 * a] * gx;
+                F01 += u[2 * a] * gy;
+                F10 += u[2 * a + 1] * gx;
+                F11 += u[2 * a + 1] * gy;
+              }
+            F[q][0][0] = F00;
+            F[q][0][1] = F01;
+            F[q][1][0] = F10;
+            F[q][1][1] = F11;
+          }
+        if (f_bar)
+          {
+            LaneTensor centre;
+            Double     F00 = 1., F01 = 0., F10 = 0., F11 = 1.;
+            for (unsigned int a = 0; a < 4; ++a)
+              {
+                const Double gx = Lanes::load(g0 + 2 * a * width),
+                             gy = Lanes::load(g0 + (2 * a + 1) * width);
+                F00 += u[2 * a] * gx;
+                F01 += u[2 * a] * gy;
+                F10 += u[2 * a + 1] * gx;
+                F11 += u[2 * a + 1] * gy;
+              }
+            centre[0][0] = F00;
+            centre[0][1] = F01;
+            centre[1][0] = F10;
+            centre[1][1] = F11;
+            Double a[n_q];
+            FBar::modify_deformation_gradients<n_q>(centre, F, a);
+            for (unsigned int c = 0; c < 4; ++c)
+              Lanes::store(centre[c / 2][c % 2], F0[c]);
+            for (unsigned int q = 0; q < n_q; ++q)
+              Lanes::store(a[q], alpha[q]);
+          }
+        for (unsigned int q = 0; q < n_q; ++q)
+          for (unsigned int c = 0; c < 4; ++c)
+            Lanes::store(F[q][c / 2][c % 2], in.deformation_gradient[q][c]);
+      }
+
+      /**
+       * The element forces of a batch from the law's stresses: value
+       * i = 2 a + d (node a, component d) of Σ_q P_q ∇N_a(X_q) JxW_q, plus
+       * T_0 ∇N_a(X_0) for F-bar (FBar::effective_stresses()), into
+       * force[i][lane], with the scalar kernel's order of operations.
+       */
+      GRAINSHEAR_LANE_TARGETS void
+      lane_element_forces(const Materials::LaneInput  &in,
+                          const Materials::LaneOutput &out,
+                          const double                *g,
+                          const double                *g0,
+                          const double                *jw_lanes,
+                          const bool                   f_bar,
+                          const double                 F0_lanes[4][width],
+                          const double                 alpha_lanes[n_q][width],
+                          double                       force[8][width])
+      {
+        LaneTensor P[n_q];
+        Double     jw[n_q];
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            jw[q] = Lanes::load(jw_lanes + q * width);
+            for (unsigned int c = 0; c < 4; ++c)
+              P[q][c / 2][c % 2] = Lanes::load(out.first_piola[q][c]);
+          }
+        LaneTensor T0;
+        if (f_bar)
+          {
+            LaneTensor F0, F_bar[n_q];
+            Double     alpha[n_q];
+            for (unsigned int c = 0; c < 4; ++c)
+              F0[c / 2][c % 2] = Lanes::load(F0_lanes[c]);
+            for (unsigned int q = 0; q < n_q; ++q)
+              {
+                alpha[q] = Lanes::load(alpha_lanes[q]);
+                for (unsigned int c = 0; c < 4; ++c)
+                  F_bar[q][c / 2][c % 2] =
+                    Lanes::load(in.deformation_gradient[q][c]);
+              }
+            T0 = FBar::effective_stresses<n_q>(F0, F_bar, alpha, jw, P);
+          }
+        Double fx[4] = {0., 0., 0., 0.}, fy[4] = {0., 0., 0., 0.};
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const double *gq  = g + q * 8 * width;
+            const Double  P00 = P[q][0][0] * jw[q], P01 = P[q][0][1] * jw[q],
+                         P10 = P[q][1][0] * jw[q], P11 = P[q][1][1] * jw[q];
+            for (unsigned int a = 0; a < 4; ++a)
+              {
+                const Double gx = Lanes::load(gq + 2 * a * width),
+                             gy = Lanes::load(gq + (2 * a + 1) * width);
+                fx[a] += P00 * gx + P01 * gy;
+                fy[a] += P10 * gx + P11 * gy;
+              }
+          }
+        if (f_bar)
+          for (unsigned int a = 0; a < 4; ++a)
+            {
+              const Double gx = Lanes::load(g0 + 2 * a * width),
+                           gy = Lanes::load(g0 + (2 * a + 1) * width);
+              fx[a] += T0[0][0] * gx + T0[0][1] * gy;
+              fy[a] += T0[1][0] * gx + T0[1][1] * gy;
+            }
+        for (unsigned int a = 0; a < 4; ++a)
+          {
+            Lanes::store(fx[a], force[2 * a]);
+            Lanes::store(fy[a], force[2 * a + 1]);
+          }
+      }
+    } // namespace
+
     void
     BulkForce::reinit(const DofTables                 &dofs,
                       const Materials::LawTable       &law_table,
@@ -69,6 +219,16 @@ namespace GrainShear
         }
       scratch_state.resize(n_q * max_state);
 
+      // Lane runs: consecutive blocks whose laws can share lanes.
+      lane_runs.clear();
+      for (const Block &b : blocks)
+        if (!lane_runs.empty() && lane_runs.back().f_bar == b.f_bar &&
+            law_table.law(law_of_kernel[lane_runs.back().begin]).lane_group() ==
+              law_table.law(b.law).lane_group())
+          lane_runs.back().end = b.end;
+        else
+          lane_runs.push_back({b.begin, b.end, b.f_bar});
+
       state_old.assign(n_state_total, 0.);
       for (const Block &b : blocks)
         for (unsigned int p = 0; p < (b.end - b.begin) * n_q * b.n_state;
@@ -85,10 +245,11 @@ namespace GrainShear
                             update_gradients | update_JxW_values);
       const Quadrature<2> centre(Point<2>(0.5, 0.5));
       FEValues<2>         fe_centre(dofs.fe, centre, update_gradients);
+      const std::size_t n_padded = std::size_t(n_cells + width - 1) / width * width;
       indices.resize(8 * n_cells);
-      gradients.resize(std::size_t(n_cells) * n_q * 4 * 2);
-      centre_gradients.resize(std::size_t(n_cells) * 4 * 2);
-      JxW.resize(std::size_t(n_cells) * n_q);
+      gradients.assign(n_padded * n_q * 4 * 2, 0.);
+      centre_gradients.assign(n_padded * 4 * 2, 0.);
+      JxW.assign(n_padded * n_q, 0.);
       for (unsigned int k = 0; k < n_cells; ++k)
         {
           const unsigned int c = cell_of_kernel[k];
@@ -100,14 +261,14 @@ namespace GrainShear
               if (ci.first != 0)
                 continue;
               const Tensor<1, 2> g = fe_centre.shape_grad_component(i, 0, 0);
-              centre_gradients[(std::size_t(k) * 4 + ci.second) * 2]     = g[0];
-              centre_gradients[(std::size_t(k) * 4 + ci.second) * 2 + 1] = g[1];
+              centre_gradients[lane_index(k, 8, 2 * ci.second)]     = g[0];
+              centre_gradients[lane_index(k, 8, 2 * ci.second + 1)] = g[1];
             }
           for (unsigned int i = 0; i < 8; ++i)
             indices[8 * k + i] = dofs.cell_indices[8 * c + i];
           for (unsigned int q = 0; q < n_q; ++q)
             {
-              JxW[n_q * k + q] = fe_values.JxW(q);
+              JxW[lane_index(k, n_q, q)] = fe_values.JxW(q);
               for (unsigned int i = 0; i < dofs.fe.n_dofs_per_cell(); ++i)
                 {
                   const auto ci = dofs.fe.system_to_component_index(i);
@@ -115,10 +276,10 @@ namespace GrainShear
                     continue;
                   const Tensor<1, 2> g =
                     fe_values.shape_grad_component(i, q, 0);
-                  const std::size_t o =
-                    ((std::size_t(k) * n_q + q) * 4 + ci.second) * 2;
-                  gradients[o]     = g[0];
-                  gradients[o + 1] = g[1];
+                  gradients[lane_index(k, n_q * 8, q * 8 + 2 * ci.second)] =
+                    g[0];
+                  gradients[lane_index(k, n_q * 8, q * 8 + 2 * ci.second + 1)] =
+                    g[1];
                 }
             }
         }
@@ -152,16 +313,17 @@ namespace GrainShear
           ux[a] = u_local[idx[2 * a]];
           uy[a] = u_local[idx[2 * a + 1]];
         }
-      const double *g = &gradients[std::size_t(k) * n_q * 8];
-      for (unsigned int q = 0; q < n_q; ++q, g += 8)
+      // Value i of point q at g[(8 q + i) width] (batched layout).
+      const double *g = &gradients[lane_index(k, n_q * 8, 0)];
+      for (unsigned int q = 0; q < n_q; ++q, g += 8 * width)
         {
           double F00 = 1., F01 = 0., F10 = 0., F11 = 1.;
           for (unsigned int a = 0; a < 4; ++a)
             {
-              F00 += ux[a] * g[2 * a];
-              F01 += ux[a] * g[2 * a + 1];
-              F10 += uy[a] * g[2 * a];
-              F11 += uy[a] * g[2 * a + 1];
+              F00 += ux[a] * g[2 * a * width];
+              F01 += ux[a] * g[(2 * a + 1) * width];
+              F10 += uy[a] * g[2 * a * width];
+              F11 += uy[a] * g[(2 * a + 1) * width];
             }
           F[q][0][0] = F00;
           F[q][0][1] = F01;
@@ -170,14 +332,14 @@ namespace GrainShear
         }
       if (F0 != nullptr)
         {
-          const double *g0 = &centre_gradients[std::size_t(k) * 8];
+          const double *g0 = &centre_gradients[lane_index(k, 8, 0)];
           double        F00 = 1., F01 = 0., F10 = 0., F11 = 1.;
           for (unsigned int a = 0; a < 4; ++a)
             {
-              F00 += ux[a] * g0[2 * a];
-              F01 += ux[a] * g0[2 * a + 1];
-              F10 += uy[a] * g0[2 * a];
-              F11 += uy[a] * g0[2 * a + 1];
+              F00 += ux[a] * g0[2 * a * width];
+              F01 += ux[a] * g0[(2 * a + 1) * width];
+              F10 += uy[a] * g0[2 * a * width];
+              F11 += uy[a] * g0[(2 * a + 1) * width];
             }
           (*F0)[0][0] = F00;
           (*F0)[0][1] = F01;
@@ -213,6 +375,18 @@ namespace GrainShear
                                    const double      dt,
                                    const VectorType *temperature,
                                    VectorType       *heat_power)
+    {
+      return kernel == Kernel::batched ?
+               add_internal_forces_batched(u, f, dt, temperature, heat_power) :
+               add_internal_forces_scalar(u, f, dt, temperature, heat_power);
+    }
+
+    BulkForce::Sums
+    BulkForce::add_internal_forces_scalar(const VectorType &u,
+                                          VectorType       &f,
+                                          const double      dt,
+                                          const VectorType *temperature,
+                                          VectorType       *heat_power)
     {
       const double *u_local = u.begin();
       double       *f_local = f.begin();
@@ -298,11 +472,12 @@ namespace GrainShear
                 for (unsigned int k = first; k < last; ++k)
                   {
                     const unsigned int i = k - first;
+                    const double       jw[n_q] = {jxw(k, 0), jxw(k, 1), jxw(k, 2), jxw(k, 3)};
                     T0_batch[i] = FBar::effective_stresses<n_q>(
                       F0_batch[i],
                       &F_batch[i * n_q],
                       &alpha_batch[i * n_q],
-                      &JxW[std::size_t(k) * n_q],
+                      jw,
                       &P_batch[i * n_q]);
                   }
 
@@ -313,10 +488,10 @@ namespace GrainShear
                   const Tensor<2, 2> *P  = &P_batch[(k - first) * n_q];
                   const double       *W  = &energy_batch[(k - first) * n_q];
                   const double       *Wp = &plastic_work_rate[std::size_t(k) * n_q];
-                  const double       *g  = &gradients[std::size_t(k) * n_q * 8];
-                  const double       *jw = &JxW[std::size_t(k) * n_q];
+                  const double *g  = &gradients[lane_index(k, n_q * 8, 0)];
+                  const double  jw[n_q] = {jxw(k, 0), jxw(k, 1), jxw(k, 2), jxw(k, 3)};
                   double fx[4] = {0, 0, 0, 0}, fy[4] = {0, 0, 0, 0};
-                  for (unsigned int q = 0; q < n_q; ++q, g += 8)
+                  for (unsigned int q = 0; q < n_q; ++q, g += 8 * width)
                     {
                       sums.stored_energy += W[q] * jw[q];
                       sums.plastic_power += Wp[q] * jw[q];
@@ -326,18 +501,22 @@ namespace GrainShear
                                    P11 = P[q][1][1] * jw[q];
                       for (unsigned int a = 0; a < 4; ++a)
                         {
-                          fx[a] += P00 * g[2 * a] + P01 * g[2 * a + 1];
-                          fy[a] += P10 * g[2 * a] + P11 * g[2 * a + 1];
+                          const double gx = g[2 * a * width],
+                                       gy = g[(2 * a + 1) * width];
+                          fx[a] += P00 * gx + P01 * gy;
+                          fy[a] += P10 * gx + P11 * gy;
                         }
                     }
                   if (block.f_bar)
                     {
                       const Tensor<2, 2> &T0 = T0_batch[k - first];
-                      const double *g0 = &centre_gradients[std::size_t(k) * 8];
+                      const double *g0 = &centre_gradients[lane_index(k, 8, 0)];
                       for (unsigned int a = 0; a < 4; ++a)
                         {
-                          fx[a] += T0[0][0] * g0[2 * a] + T0[0][1] * g0[2 * a + 1];
-                          fy[a] += T0[1][0] * g0[2 * a] + T0[1][1] * g0[2 * a + 1];
+                          const double gx = g0[2 * a * width],
+                                       gy = g0[(2 * a + 1) * width];
+                          fx[a] += T0[0][0] * gx + T0[0][1] * gy;
+                          fy[a] += T0[1][0] * gx + T0[1][1] * gy;
                         }
                     }
                   const unsigned int *idx = &indices[8 * k];
@@ -361,6 +540,113 @@ namespace GrainShear
       return sums;
     }
 
+    BulkForce::Sums
+    BulkForce::add_internal_forces_batched(const VectorType &u,
+                                           VectorType       &f,
+                                           const double      dt,
+                                           const VectorType *temperature,
+                                           VectorType       *heat_power)
+    {
+      const double *u_local = u.begin();
+      double       *f_local = f.begin();
+      const bool    coupled = temperature != nullptr && !temperature_indices.empty();
+      Assert(!coupled || heat_power != nullptr, ExcInternalError());
+      Sums sums;
+
+      Materials::LaneInput  in;
+      Materials::LaneOutput out;
+      alignas(64) double    u_lanes[8][width];
+      alignas(64) double    force[8][width];
+      alignas(64) double    F0[4][width];
+      alignas(64) double    alpha[n_q][width];
+      in.has_temperature = coupled;
+      in.time_step       = dt;
+
+      for (const LaneRun &run : lane_runs)
+        for (unsigned int first = run.begin; first < run.end;)
+          {
+            // Batch b, lanes lo ... hi − 1 are this run's cells.
+            const unsigned int b    = first / width;
+            const unsigned int lo   = first % width;
+            const unsigned int hi   = std::min(width, run.end - b * width);
+            const unsigned int k0   = b * width;
+            first                   = k0 + hi;
+            in.lane_begin           = lo;
+            in.lane_end             = hi;
+            const Materials::BulkLaw &law = laws->law(law_of_kernel[k0 + lo]);
+            for (unsigned int l = 0; l < width; ++l)
+              {
+                const unsigned int k = (l >= lo && l < hi) ? k0 + l : k0 + lo;
+                in.law[l]            = &laws->law(law_of_kernel[k]);
+                in.old_state[l]      = state_old.data() + state_offset(k);
+                in.new_state[l]      = (k == k0 + l) ?
+                                         state_new.data() + state_offset(k) :
+                                         scratch_state.data();
+              }
+
+            // Gather (idle lanes: u = 0, so F = I).
+            for (unsigned int i = 0; i < 8; ++i)
+              for (unsigned int l = 0; l < width; ++l)
+                u_lanes[i][l] =
+                  (l >= lo && l < hi) ? u_local[indices[8 * (k0 + l) + i]] : 0.;
+            const double *g  = &gradients[lane_index(k0, n_q * 8, 0)];
+            const double *g0 = &centre_gradients[lane_index(k0, 8, 0)];
+            const double *jw = &JxW[lane_index(k0, n_q, 0)];
+            lane_deformation_gradients(u_lanes, g, g0, run.f_bar, in, F0, alpha);
+            if (coupled)
+              for (unsigned int l = 0; l < width; ++l)
+                {
+                  const unsigned int  k  = (l >= lo && l < hi) ? k0 + l : k0 + lo;
+                  const unsigned int *ti = &temperature_indices[4 * k];
+                  for (unsigned int q = 0; q < n_q; ++q)
+                    {
+                      double T = 0;
+                      for (unsigned int a = 0; a < 4; ++a)
+                        T += shape_at_points[q][a] *
+                             temperature->local_element(ti[a]);
+                      in.temperature[q][l] = T;
+                    }
+                }
+
+            const unsigned int n_failed = law.update_lanes(in, out);
+            if (n_failed > 0 && sums.n_failed == 0)
+              sums.failed_cell = cell_of_kernel[k0 + lo];
+            sums.n_failed += n_failed;
+
+            lane_element_forces(in, out, g, g0, jw, run.f_bar, F0, alpha, force);
+
+            // Scatter and sums cell by cell, in the scalar kernel's order.
+            for (unsigned int l = lo; l < hi; ++l)
+              {
+                const unsigned int k  = k0 + l;
+                const std::size_t  p0 = std::size_t(k) * n_q;
+                for (unsigned int q = 0; q < n_q; ++q)
+                  {
+                    const double w = jw[q * width + l];
+                    sums.stored_energy += out.stored_energy_density[q][l] * w;
+                    sums.plastic_power += out.plastic_work_rate[q][l] * w;
+                    plastic_strain[p0 + q]      = out.plastic_strain[q][l];
+                    plastic_strain_rate[p0 + q] = out.plastic_strain_rate[q][l];
+                    plastic_work_rate[p0 + q]   = out.plastic_work_rate[q][l];
+                  }
+                const unsigned int *idx = &indices[8 * k];
+                for (unsigned int i = 0; i < 8; ++i)
+                  f_local[idx[i]] -= force[i][l];
+                if (coupled && heating_fraction[k] > 0)
+                  {
+                    const unsigned int *ti = &temperature_indices[4 * k];
+                    for (unsigned int q = 0; q < n_q; ++q)
+                      if (out.plastic_work_rate[q][l] != 0)
+                        for (unsigned int a = 0; a < 4; ++a)
+                          heat_power->local_element(ti[a]) +=
+                            heating_fraction[k] * out.plastic_work_rate[q][l] *
+                            shape_at_points[q][a] * jw[q * width + l];
+                  }
+              }
+          }
+      return sums;
+    }
+
     std::pair<double, double>
     BulkForce::cell_plastic_strain(const unsigned int c) const
     {
@@ -368,7 +654,7 @@ namespace GrainShear
       double            e = 0, rate = 0, volume = 0;
       for (unsigned int q = 0; q < n_q; ++q)
         {
-          const double w = JxW[p0 + q];
+          const double w = jxw(kernel_of_cell[c], q);
           e += w * plastic_strain[p0 + q];
           rate += w * plastic_strain_rate[p0 + q];
           volume += w;
@@ -391,8 +677,8 @@ namespace GrainShear
       double            wp = 0, volume = 0;
       for (unsigned int q = 0; q < n_q; ++q)
         {
-          wp += JxW[p0 + q] * plastic_work_rate[p0 + q];
-          volume += JxW[p0 + q];
+          wp += jxw(kernel_of_cell[c], q) * plastic_work_rate[p0 + q];
+          volume += jxw(kernel_of_cell[c], q);
         }
       return wp / volume;
     }
@@ -454,22 +740,24 @@ namespace GrainShear
           Tensor<2, 2>       F[n_q], P[n_q], F0, T0;
           double             sigma_zz[n_q], alpha[n_q];
           cell_stress(u.begin(), k, F, P, sigma_zz, &F0, alpha);
-          const double *g  = &gradients[std::size_t(k) * n_q * 8];
-          const double *g0 = &centre_gradients[std::size_t(k) * 8];
-          const double *jw = &JxW[std::size_t(k) * n_q];
+          const double *g  = &gradients[lane_index(k, n_q * 8, 0)];
+          const double *g0 = &centre_gradients[lane_index(k, 8, 0)];
+          const double  jw[n_q] = {jxw(k, 0), jxw(k, 1), jxw(k, 2), jxw(k, 3)};
           if (f_bar)
             T0 = FBar::effective_stresses<n_q>(F0, F, alpha, jw, P);
-          for (unsigned int q = 0; q < n_q; ++q, g += 8)
+          for (unsigned int q = 0; q < n_q; ++q, g += 8 * width)
             for (unsigned int a = 0; a < 4; ++a)
               if (node_mask[i] & (1u << a))
                 for (unsigned int d = 0; d < 2; ++d)
-                  force[d] -=
-                    (P[q][d][0] * g[2 * a] + P[q][d][1] * g[2 * a + 1]) * jw[q];
+                  force[d] -= (P[q][d][0] * g[2 * a * width] +
+                               P[q][d][1] * g[(2 * a + 1) * width]) *
+                              jw[q];
           if (f_bar)
             for (unsigned int a = 0; a < 4; ++a)
               if (node_mask[i] & (1u << a))
                 for (unsigned int d = 0; d < 2; ++d)
-                  force[d] -= T0[d][0] * g0[2 * a] + T0[d][1] * g0[2 * a + 1];
+                  force[d] -= T0[d][0] * g0[2 * a * width] +
+                              T0[d][1] * g0[(2 * a + 1) * width];
         }
       return force;
     }
@@ -489,7 +777,7 @@ namespace GrainShear
           // σ = P Fᵀ / J
           const double       J = determinant(F[q]);
           const Tensor<2, 2> s = P[q] * transpose(F[q]) / J;
-          const double       w = JxW[n_q * k + q];
+          const double       w = jxw(k, q);
           sigma[0] += w * s[0][0];
           sigma[1] += w * s[1][1];
           sigma[2] += w * 0.5 * (s[0][1] + s[1][0]);

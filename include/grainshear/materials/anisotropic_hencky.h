@@ -46,6 +46,15 @@ namespace GrainShear
              ArrayView<double>       new_state,
              BulkOutput             &out) const override;
 
+      /// Every AnisotropicHencky shares lanes with every other (each lane reads
+      /// its own constants).
+      const void *
+      lane_group() const override;
+
+      /// The point law of stress() on lanes (Lanes::Double arithmetic).
+      unsigned int
+      update_lanes(const LaneInput &in, LaneOutput &out) const override;
+
       /// The point law: stress and stored energy for one F.
       inline void
       stress(const Tensor<2, 2> &F,

@@ -4,6 +4,8 @@
 #include <deal.II/base/array_view.h>
 #include <deal.II/base/tensor.h>
 
+#include <grainshear/materials/lanes.h>
+
 #include <string>
 
 namespace GrainShear
@@ -47,6 +49,52 @@ namespace GrainShear
       /// update, and its rate ε̇^p (1/s) over the step; zero for elastic laws.
       ArrayView<double> plastic_strain;
       ArrayView<double> plastic_strain_rate;
+    };
+
+    class BulkLaw;
+
+    /**
+     * A batch of the lane-parallel kernel (Physics::BulkForce,
+     * Kernel::batched): the n_q = 4 Gauss points of Lanes::width cells, in
+     * structure-of-arrays layout, [point][component][lane] (components of F
+     * and P row-major: 00, 01, 10, 11). Only lanes lane_begin ... lane_end - 1
+     * are cells of the batch; the others hold F = I (and valid history
+     * pointers) so that a law may compute them along and the kernel drops
+     * them. The lanes may belong to different laws that share one
+     * BulkLaw::lane_group(); @p law names each lane's law.
+     */
+    struct LaneInput
+    {
+      static constexpr unsigned int width = Lanes::width;
+      static constexpr unsigned int n_q   = 4;
+
+      alignas(64) double deformation_gradient[n_q][4][width];
+      /// T (K) at the points; used only if has_temperature.
+      alignas(64) double temperature[n_q][width];
+      bool         has_temperature = false;
+      double       time_step       = 0.;
+      unsigned int lane_begin = 0, lane_end = width;
+      /// The law of each lane (all lanes, also the unused ones).
+      const BulkLaw *law[width];
+      /// Per lane, the old and new history of the cell's n_q points
+      /// (n_q n_state_variables() doubles, point after point); unused lanes
+      /// point to a valid old history and to scratch for the new one.
+      const double *old_state[width];
+      double       *new_state[width];
+    };
+
+    /// What a law returns for a LaneInput, in the same layout.
+    struct LaneOutput
+    {
+      static constexpr unsigned int width = Lanes::width;
+      static constexpr unsigned int n_q   = 4;
+
+      alignas(64) double first_piola[n_q][4][width];
+      alignas(64) double sigma_zz[n_q][width];
+      alignas(64) double stored_energy_density[n_q][width];
+      alignas(64) double plastic_work_rate[n_q][width];
+      alignas(64) double plastic_strain[n_q][width];
+      alignas(64) double plastic_strain_rate[n_q][width];
     };
 
     /**
@@ -98,6 +146,31 @@ namespace GrainShear
              ArrayView<const double> old_state,
              ArrayView<double>       new_state,
              BulkOutput             &out) const = 0;
+
+      /**
+       * Laws that return the same key here may share the lanes of one
+       * LaneInput, and have the same dynamic type: update_lanes() of the
+       * first lane's law is called and reads each lane's constants from
+       * LaneInput::law. The default, the law itself, shares with no other.
+       */
+      virtual const void *
+      lane_group() const
+      {
+        return this;
+      }
+
+      /**
+       * Update the points of a LaneInput (all lanes; only lane_begin ...
+       * lane_end − 1 count, and only those are counted as failed).
+       * Returns the number of failed points, as update() does.
+       *
+       * The default is the scalar fallback: each used lane's law runs
+       * update() on that cell's points, so every law works in the batched
+       * kernel; the elastic laws and the elastic branch of the J2 law
+       * override it with lane-parallel code (source/materials/bulk_law.cc).
+       */
+      virtual unsigned int
+      update_lanes(const LaneInput &in, LaneOutput &out) const;
     };
   } // namespace Materials
 } // namespace GrainShear

@@ -3,6 +3,8 @@
 
 #include <deal.II/base/tensor.h>
 
+#include <grainshear/materials/lanes.h>
+
 #include <cmath>
 
 namespace GrainShear
@@ -37,6 +39,50 @@ namespace GrainShear
       H[1][1] = trace_part - 0.5 * g * h;
       H[0][1] = H[1][0] = 0.5 * g * b;
       return H;
+    }
+
+    /**
+     * hencky_strain() on lanes, for C = [[C00, C01], [C01, C11]]: the same
+     * formula, with Lanes::log and Lanes::sqrt. g m = atanh(x)/x is its
+     * Taylor series Σ_(k ≤ 8) x^(2k)/(2k + 1) for x ≤ 1/8 (truncation below
+     * 3e-18 relative; hencky_strain() uses a shorter one up to x = 1e-3 and
+     * std::atanh beyond, which agree with it to an ulp), and std::atanh for
+     * the lanes beyond 1/8 (principal stretches differing by more than
+     * ~13 %, rare). Writes H00, H11, H01 and returns C's determinant.
+     */
+    DEAL_II_ALWAYS_INLINE inline Lanes::Double
+    hencky_strain(const Lanes::Double &C00,
+                  const Lanes::Double &C11,
+                  const Lanes::Double &C01,
+                  Lanes::Double       &H00,
+                  Lanes::Double       &H11,
+                  Lanes::Double       &H01)
+    {
+      const Lanes::Double m   = 0.5 * (C00 + C11);
+      const Lanes::Double h   = 0.5 * (C00 - C11);
+      const Lanes::Double d   = Lanes::sqrt(h * h + C01 * C01);
+      const Lanes::Double det = C00 * C11 - C01 * C01;
+      const Lanes::Double x   = d / m;
+      // Σ_(k ≤ 8) y^k/(2k + 1), y = x², in Estrin's form.
+      const Lanes::Double y  = x * x;
+      const Lanes::Double y2 = y * y;
+      const Lanes::Double y4 = y2 * y2;
+      Lanes::Double       g =
+        ((1. + y * (1. / 3.)) + y2 * (1. / 5. + y * (1. / 7.)) +
+         y4 * ((1. / 9. + y * (1. / 11.)) + y2 * (1. / 13. + y * (1. / 15.)) +
+               y4 * (1. / 17.))) /
+        m;
+      const Lanes::Mask large = x > Lanes::Double(0.125);
+      if (Lanes::any(large))
+        for (unsigned int l = 0; l < Lanes::width; ++l)
+          if (Lanes::lane(large, l))
+            g.v[l] = std::atanh(x[l]) / d[l];
+      const Lanes::Double trace_part = 0.25 * Lanes::log(det);
+      const Lanes::Double gh         = 0.5 * g * h;
+      H00                            = trace_part + gh;
+      H11                            = trace_part - gh;
+      H01                            = 0.5 * g * C01;
+      return det;
     }
 
     /// C = FᵀF for the in-plane block of F.

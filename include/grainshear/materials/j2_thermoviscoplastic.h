@@ -465,6 +465,16 @@ namespace GrainShear
              ArrayView<double>       new_state,
              BulkOutput             &out) const override;
 
+      /**
+       * update() on the lanes of a batch: the trial state, the yield check
+       * and the elastic response lane-parallel; the points that yield (or
+       * whose input is invalid) go through update_point() one by one, so
+       * their results are those of update(). Lanes share a batch only with
+       * lanes of this same law (the default lane_group()).
+       */
+      unsigned int
+      update_lanes(const LaneInput &in, LaneOutput &out) const override;
+
       /// Initial state of one point (F^p = I, ε^p = W^p = 0).
       static State
       initial_state();

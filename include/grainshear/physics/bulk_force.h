@@ -27,11 +27,48 @@ namespace GrainShear
      * (the steel's option) hand the law F̄_q instead of F_q and scatter the
      * exact derivative of Σ_q W(F̄_q) JxW_q (physics/f_bar.h); the reference
      * gradients at the cell centre are stored for them.
+     *
+     * Two kernels compute the same forces (to round-off):
+     * - Kernel::batched (the default): batches of Lanes::width consecutive
+     *   cells (in kernel order) side by side, one cell per lane
+     *   (materials/lanes.h): the gather into structure-of-arrays, F (and
+     *   F̄), the law through Materials::BulkLaw::update_lanes() and the
+     *   element forces are lane-parallel; only the scatter into @p f and
+     *   the sums go cell by cell, in the scalar kernel's order. A batch may
+     *   span laws that share a lane_group() (the grains of the
+     *   anisotropic specimen); a batch that straddles two groups is run
+     *   once per group with the other lanes idle.
+     * - Kernel::scalar: the straightforward kernel, one cell after the
+     *   other, the law through Materials::BulkLaw::update() on 64 cells at
+     *   a time; kept as the reference the batched kernel is tested against
+     *   (tests/bulk_kernel_simd_vs_scalar.cc) and timed against
+     *   (contrib/benchmark_elastic.cc).
+     * The tables are stored once, in the batched layout (cell k is lane
+     * k % width of batch k / width), and both kernels read them.
      */
     class BulkForce
     {
     public:
       static constexpr unsigned int n_q = 4; ///< Gauss points per cell
+
+      /// Which kernel add_internal_forces() runs (class documentation).
+      enum class Kernel
+      {
+        scalar,
+        batched
+      };
+
+      /// Select the kernel of add_internal_forces() (default: batched).
+      void
+      set_kernel(const Kernel k)
+      {
+        kernel = k;
+      }
+      Kernel
+      get_kernel() const
+      {
+        return kernel;
+      }
 
       /**
        * Build the tables for the locally owned cells of @p dofs. Cells are
@@ -139,6 +176,47 @@ namespace GrainShear
       memory_consumption() const;
 
     private:
+      static constexpr unsigned int width = Lanes::width;
+
+      /// The two kernels of add_internal_forces().
+      Sums
+      add_internal_forces_scalar(const VectorType &u,
+                                 VectorType       &f,
+                                 const double      dt,
+                                 const VectorType *temperature,
+                                 VectorType       *heat_power);
+      Sums
+      add_internal_forces_batched(const VectorType &u,
+                                  VectorType       &f,
+                                  const double      dt,
+                                  const VectorType *temperature,
+                                  VectorType       *heat_power);
+
+      /// Index of value @p i of kernel cell @p k in a table with
+      /// @p per_cell values per cell, in the batched layout.
+      static std::size_t
+      lane_index(const unsigned int k,
+                 const unsigned int per_cell,
+                 const unsigned int i)
+      {
+        return (std::size_t(k / width) * per_cell + i) * width + k % width;
+      }
+
+      /// JxW at point q of kernel cell k.
+      double
+      jxw(const unsigned int k, const unsigned int q) const
+      {
+        return JxW[lane_index(k, n_q, q)];
+      }
+
+      /// First history double of kernel cell k.
+      std::size_t
+      state_offset(const unsigned int k) const
+      {
+        const Block &b = blocks[block_of_kernel[k]];
+        return b.state_begin + std::size_t(k - b.begin) * n_q * b.n_state;
+      }
+
       /// A run of consecutive cells (in kernel order) that share one law.
       struct Block
       {
@@ -172,6 +250,16 @@ namespace GrainShear
                   Tensor<2, 2>      *F0    = nullptr,
                   double            *alpha = nullptr) const;
 
+      /// A run of consecutive blocks whose laws share a lane_group() and
+      /// whose kinematics agree: the batched kernel's unit.
+      struct LaneRun
+      {
+        unsigned int begin, end; ///< kernel cell range
+        bool         f_bar;
+      };
+
+      Kernel                     kernel  = Kernel::batched;
+      std::vector<LaneRun>       lane_runs;
       const Materials::LawTable *laws    = nullptr;
       unsigned int               n_cells = 0;
       std::vector<Block>         blocks;
@@ -180,9 +268,12 @@ namespace GrainShear
       std::vector<unsigned int> kernel_of_cell; ///< inverse of cell_of_kernel
       std::vector<unsigned int> law_of_kernel;  ///< law of each kernel cell
       std::vector<unsigned int> indices; ///< 8 per kernel cell, [node][comp]
-      std::vector<double> gradients; ///< per cell, point, node: dN/dX, dN/dY
-      std::vector<double> centre_gradients; ///< per cell, node: dN/dX, dN/dY at X_0
-      std::vector<double> JxW;       ///< per cell, point (m^2 per m)
+      // Batched layout (lane_index()), padded to whole batches with zeros.
+      /// Per cell: per point, node: dN/dX, dN/dY (n_q 8 values).
+      std::vector<double> gradients;
+      /// Per cell, per node: dN/dX, dN/dY at X_0 (8 values).
+      std::vector<double> centre_gradients;
+      std::vector<double> JxW; ///< per cell, point (m^2 per m)
       std::vector<double> state_old, state_new; ///< law history, by block
       std::vector<unsigned int> block_of_kernel; ///< block of each kernel cell
       /// History written (and discarded) by the output-only evaluations.

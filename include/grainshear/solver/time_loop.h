@@ -143,6 +143,12 @@ namespace GrainShear
       {
         return bulk;
       }
+      /// The bulk kernel, to select its variant (benchmarks, tests).
+      Physics::BulkForce &
+      bulk_force()
+      {
+        return bulk;
+      }
       /// The grain boundaries (valid with a polycrystal specimen).
       const Physics::CohesiveForce &
       cohesive_force() const
