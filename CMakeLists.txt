@@ -34,7 +34,7 @@ deal_ii_setup_target(grainshear_lib)
 # std::sqrt and friends need not set errno (nothing reads it): the
 # lane-parallel kernels (materials/lanes.h) then compile to vector
 # instructions. Results are unchanged: this is not -ffast-math.
-target_compile_options(grainshear_lib PRIVATE -fno-math-errno)
+target_compile_options(grainshear_lib PRIVATE -fno-math-errno -ffp-contract=off)
 
 add_executable(grainshear ${CMAKE_SOURCE_DIR}/source/main.cc)
 target_compile_definitions(grainshear PRIVATE
