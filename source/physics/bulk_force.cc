@@ -95,7 +95,8 @@ namespace GrainShear
        * The element forces of a batch from the law's stresses: value
        * i = 2 a + d (node a, component d) of Σ_q P_q ∇N_a(X_q) JxW_q, plus
        * T_0 ∇N_a(X_0) for F-bar (FBar::effective_stresses()), into
-       * force[i][lane], with the scalar kernel's order of operations.
+       * force[i][lane], with the scalar kernel's order of operations; and
+       * per lane Σ_q W_q JxW_q and Σ_q Ẇ^p_q JxW_q.
        */
       GRAINSHEAR_LANE_TARGETS void
       lane_element_forces(const Materials::LaneInput  &in,
@@ -106,7 +107,9 @@ namespace GrainShear
                           const bool                   f_bar,
                           const double                 F0_lanes[4][width],
                           const double                 alpha_lanes[n_q][width],
-                          double                       force[8][width])
+                          double                       force[8][width],
+                          double                       energy[width],
+                          double                       plastic_power[width])
       {
         LaneTensor P[n_q];
         Double     jw[n_q];
@@ -159,6 +162,14 @@ namespace GrainShear
             Lanes::store(fx[a], force[2 * a]);
             Lanes::store(fy[a], force[2 * a + 1]);
           }
+        Double W = 0., Wp = 0.;
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            W += Lanes::load(out.stored_energy_density[q]) * jw[q];
+            Wp += Lanes::load(out.plastic_work_rate[q]) * jw[q];
+          }
+        Lanes::store(W, energy);
+        Lanes::store(Wp, plastic_power);
       }
     } // namespace
 
@@ -225,9 +236,12 @@ namespace GrainShear
         if (!lane_runs.empty() && lane_runs.back().f_bar == b.f_bar &&
             law_table.law(law_of_kernel[lane_runs.back().begin]).lane_group() ==
               law_table.law(b.law).lane_group())
-          lane_runs.back().end = b.end;
+          {
+            lane_runs.back().end = b.end;
+            lane_runs.back().has_state |= b.n_state > 0;
+          }
         else
-          lane_runs.push_back({b.begin, b.end, b.f_bar});
+          lane_runs.push_back({b.begin, b.end, b.f_bar, b.n_state > 0});
 
       state_old.assign(n_state_total, 0.);
       for (const Block &b : blocks)
@@ -559,91 +573,117 @@ namespace GrainShear
       alignas(64) double    force[8][width];
       alignas(64) double    F0[4][width];
       alignas(64) double    alpha[n_q][width];
+      alignas(64) double    energy[width], plastic_power[width];
       in.has_temperature = coupled;
       in.time_step       = dt;
+      std::fill(in.old_state, in.old_state + width, nullptr);
+      std::fill(in.new_state, in.new_state + width, nullptr);
 
       for (const LaneRun &run : lane_runs)
-        for (unsigned int first = run.begin; first < run.end;)
-          {
-            // Batch b, lanes lo ... hi − 1 are this run's cells.
-            const unsigned int b    = first / width;
-            const unsigned int lo   = first % width;
-            const unsigned int hi   = std::min(width, run.end - b * width);
-            const unsigned int k0   = b * width;
-            first                   = k0 + hi;
-            in.lane_begin           = lo;
-            in.lane_end             = hi;
-            const Materials::BulkLaw &law = laws->law(law_of_kernel[k0 + lo]);
-            for (unsigned int l = 0; l < width; ++l)
-              {
-                const unsigned int k = (l >= lo && l < hi) ? k0 + l : k0 + lo;
-                in.law[l]            = &laws->law(law_of_kernel[k]);
-                in.old_state[l]      = state_old.data() + state_offset(k);
-                in.new_state[l]      = (k == k0 + l) ?
-                                         state_new.data() + state_offset(k) :
-                                         scratch_state.data();
-              }
-
-            // Gather (idle lanes: u = 0, so F = I).
-            for (unsigned int i = 0; i < 8; ++i)
-              for (unsigned int l = 0; l < width; ++l)
-                u_lanes[i][l] =
-                  (l >= lo && l < hi) ? u_local[indices[8 * (k0 + l) + i]] : 0.;
-            const double *g  = &gradients[lane_index(k0, n_q * 8, 0)];
-            const double *g0 = &centre_gradients[lane_index(k0, 8, 0)];
-            const double *jw = &JxW[lane_index(k0, n_q, 0)];
-            lane_deformation_gradients(u_lanes, g, g0, run.f_bar, in, F0, alpha);
-            if (coupled)
+        {
+          const Block *block = &blocks[block_of_kernel[run.begin]];
+          for (unsigned int first = run.begin; first < run.end;)
+            {
+              // Batch b; lanes lo ... hi − 1 are this run's cells, the
+              // others idle (F = I, the law of lane lo, results dropped).
+              const unsigned int b  = first / width;
+              const unsigned int lo = first % width;
+              const unsigned int hi = std::min(width, run.end - b * width);
+              const unsigned int k0 = b * width;
+              first                 = k0 + hi;
+              in.lane_begin         = lo;
+              in.lane_end           = hi;
               for (unsigned int l = 0; l < width; ++l)
                 {
-                  const unsigned int  k  = (l >= lo && l < hi) ? k0 + l : k0 + lo;
-                  const unsigned int *ti = &temperature_indices[4 * k];
-                  for (unsigned int q = 0; q < n_q; ++q)
+                  const unsigned int k = (l >= lo && l < hi) ? k0 + l : k0 + lo;
+                  in.law[l]            = &laws->law(law_of_kernel[k]);
+                }
+              if (run.has_state)
+                {
+                  for (unsigned int l = lo; l < hi; ++l)
                     {
-                      double T = 0;
-                      for (unsigned int a = 0; a < 4; ++a)
-                        T += shape_at_points[q][a] *
-                             temperature->local_element(ti[a]);
-                      in.temperature[q][l] = T;
+                      const unsigned int k = k0 + l;
+                      while (k >= block->end)
+                        ++block;
+                      const std::size_t o =
+                        block->state_begin +
+                        std::size_t(k - block->begin) * n_q * block->n_state;
+                      in.old_state[l] = state_old.data() + o;
+                      in.new_state[l] = state_new.data() + o;
                     }
+                  for (unsigned int l = 0; l < width; ++l)
+                    if (l < lo || l >= hi)
+                      {
+                        in.old_state[l] = in.old_state[lo];
+                        in.new_state[l] = scratch_state.data();
+                      }
                 }
 
-            const unsigned int n_failed = law.update_lanes(in, out);
-            if (n_failed > 0 && sums.n_failed == 0)
-              sums.failed_cell = cell_of_kernel[k0 + lo];
-            sums.n_failed += n_failed;
-
-            lane_element_forces(in, out, g, g0, jw, run.f_bar, F0, alpha, force);
-
-            // Scatter and sums cell by cell, in the scalar kernel's order.
-            for (unsigned int l = lo; l < hi; ++l)
-              {
-                const unsigned int k  = k0 + l;
-                const std::size_t  p0 = std::size_t(k) * n_q;
-                for (unsigned int q = 0; q < n_q; ++q)
+              // Gather (idle lanes: u = 0, so F = I).
+              if (lo != 0 || hi != width)
+                std::fill(&u_lanes[0][0], &u_lanes[0][0] + 8 * width, 0.);
+              for (unsigned int l = lo; l < hi; ++l)
+                {
+                  const unsigned int *idx = &indices[8 * (k0 + l)];
+                  for (unsigned int i = 0; i < 8; ++i)
+                    u_lanes[i][l] = u_local[idx[i]];
+                }
+              const double *g  = &gradients[lane_index(k0, n_q * 8, 0)];
+              const double *g0 = &centre_gradients[lane_index(k0, 8, 0)];
+              const double *jw = &JxW[lane_index(k0, n_q, 0)];
+              lane_deformation_gradients(u_lanes, g, g0, run.f_bar, in, F0, alpha);
+              if (coupled)
+                for (unsigned int l = 0; l < width; ++l)
                   {
-                    const double w = jw[q * width + l];
-                    sums.stored_energy += out.stored_energy_density[q][l] * w;
-                    sums.plastic_power += out.plastic_work_rate[q][l] * w;
-                    plastic_strain[p0 + q]      = out.plastic_strain[q][l];
-                    plastic_strain_rate[p0 + q] = out.plastic_strain_rate[q][l];
-                    plastic_work_rate[p0 + q]   = out.plastic_work_rate[q][l];
-                  }
-                const unsigned int *idx = &indices[8 * k];
-                for (unsigned int i = 0; i < 8; ++i)
-                  f_local[idx[i]] -= force[i][l];
-                if (coupled && heating_fraction[k] > 0)
-                  {
+                    const unsigned int k = (l >= lo && l < hi) ? k0 + l : k0 + lo;
                     const unsigned int *ti = &temperature_indices[4 * k];
                     for (unsigned int q = 0; q < n_q; ++q)
-                      if (out.plastic_work_rate[q][l] != 0)
+                      {
+                        double T = 0;
                         for (unsigned int a = 0; a < 4; ++a)
-                          heat_power->local_element(ti[a]) +=
-                            heating_fraction[k] * out.plastic_work_rate[q][l] *
-                            shape_at_points[q][a] * jw[q * width + l];
+                          T += shape_at_points[q][a] *
+                               temperature->local_element(ti[a]);
+                        in.temperature[q][l] = T;
+                      }
                   }
-              }
-          }
+
+              const unsigned int n_failed = in.law[lo]->update_lanes(in, out);
+              if (n_failed > 0 && sums.n_failed == 0)
+                sums.failed_cell = cell_of_kernel[k0 + lo];
+              sums.n_failed += n_failed;
+
+              lane_element_forces(in, out, g, g0, jw, run.f_bar, F0, alpha,
+                                  force, energy, plastic_power);
+
+              // Scatter and sums cell by cell, in kernel order.
+              for (unsigned int l = lo; l < hi; ++l)
+                {
+                  const unsigned int k  = k0 + l;
+                  const std::size_t  p0 = std::size_t(k) * n_q;
+                  sums.stored_energy += energy[l];
+                  sums.plastic_power += plastic_power[l];
+                  for (unsigned int q = 0; q < n_q; ++q)
+                    {
+                      plastic_strain[p0 + q]      = out.plastic_strain[q][l];
+                      plastic_strain_rate[p0 + q] = out.plastic_strain_rate[q][l];
+                      plastic_work_rate[p0 + q]   = out.plastic_work_rate[q][l];
+                    }
+                  const unsigned int *idx = &indices[8 * k];
+                  for (unsigned int i = 0; i < 8; ++i)
+                    f_local[idx[i]] -= force[i][l];
+                  if (coupled && heating_fraction[k] > 0)
+                    {
+                      const unsigned int *ti = &temperature_indices[4 * k];
+                      for (unsigned int q = 0; q < n_q; ++q)
+                        if (out.plastic_work_rate[q][l] != 0)
+                          for (unsigned int a = 0; a < 4; ++a)
+                            heat_power->local_element(ti[a]) +=
+                              heating_fraction[k] * out.plastic_work_rate[q][l] *
+                              shape_at_points[q][a] * jw[q * width + l];
+                    }
+                }
+            }
+        }
       return sums;
     }
 

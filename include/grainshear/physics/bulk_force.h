@@ -256,6 +256,7 @@ namespace GrainShear
       {
         unsigned int begin, end; ///< kernel cell range
         bool         f_bar;
+        bool         has_state; ///< its laws carry history
       };
 
       Kernel                     kernel  = Kernel::batched;
