@@ -8,6 +8,10 @@
 // figures; it is not a test.
 //
 // Usage: benchmark_elastic [steps = 300] [full | F-bar: steel kinematics]
+//                          [elastic | thermo-viscoplastic: steel model]
+// (the steel model's default here is elastic; thermo-viscoplastic times the
+// J2 law's lane-parallel elastic branch instead, the steel staying below
+// yield in this case.)
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
@@ -30,12 +34,13 @@ main(int argc, char **argv)
   // "full" / "F-bar" to compare.
   const std::string kinematics =
     argc > 2 ? std::string("  set Kinematics = ") + argv[2] + "\n" : "";
+  const std::string model = argc > 3 ? argv[3] : "elastic";
 
   const std::string prm_text =
     "subsection Geometry\n subsection Stack\n  set Width = 50\n  set Specimen height = 100\n"
     "  set Anvil layer height = 25\n  set Element size = 1\n  set Maximum element size = 1\n"
     "  set Global refinements = 1\n end\nend\n"
-    "subsection Materials\n subsection Steel\n  set Model = elastic\n" +
+    "subsection Materials\n subsection Steel\n  set Model = " + model + "\n" +
     kinematics + " end\nend\n"
     "subsection Output\n set Directory = benchmark_output\n set Field format = none\n"
     " set Progress interval = 0\n set Print timings = false\nend\n";
@@ -90,7 +95,7 @@ main(int argc, char **argv)
     cells;
   if (root)
     std::cout << "ranks " << n_ranks << ", cells " << cells << ", steps "
-              << n_steps << "\n"
+              << n_steps << ", steel " << model << "\n"
               << "  kernel, batched (" << GrainShear::Lanes::width
               << " lanes): " << cells * n_steps / kernel / n_ranks / 1e6
               << " M element-steps/s per core\n"

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 #include <limits>
 #include <numeric>
 
@@ -172,6 +174,15 @@ namespace GrainShear
         Lanes::store(Wp, plastic_power);
       }
     } // namespace
+
+    BulkForce::Kernel
+    BulkForce::default_kernel()
+    {
+      const char *choice = std::getenv("GRAINSHEAR_BULK_KERNEL");
+      return (choice != nullptr && std::string(choice) == "scalar") ?
+               Kernel::scalar :
+               Kernel::batched;
+    }
 
     void
     BulkForce::reinit(const DofTables                 &dofs,

@@ -58,7 +58,15 @@ namespace GrainShear
         batched
       };
 
-      /// Select the kernel of add_internal_forces() (default: batched).
+      /**
+       * The kernel a new BulkForce starts with: batched, or scalar if the
+       * environment variable GRAINSHEAR_BULK_KERNEL is "scalar" (to rerun
+       * any test or run with the reference kernel).
+       */
+      static Kernel
+      default_kernel();
+
+      /// Select the kernel of add_internal_forces().
       void
       set_kernel(const Kernel k)
       {
@@ -259,7 +267,7 @@ namespace GrainShear
         bool         has_state; ///< its laws carry history
       };
 
-      Kernel                     kernel  = Kernel::batched;
+      Kernel                     kernel  = default_kernel();
       std::vector<LaneRun>       lane_runs;
       const Materials::LawTable *laws    = nullptr;
       unsigned int               n_cells = 0;
