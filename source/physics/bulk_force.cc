@@ -193,14 +193,25 @@ namespace GrainShear
       n_cells = dofs.active_cells.size();
       AssertDimension(law_of_cell.size(), n_cells);
 
-      // Kernel order: cells sorted by law (stable, so mesh order within a law).
+      // Kernel order: first the interior cells (no ghost DoF), then the
+      // cells that touch a ghost DoF, each sorted by law (stable, so mesh
+      // order within a law); on one rank every cell is interior.
+      std::vector<bool> touches_ghost(n_cells, false);
+      const unsigned int n_owned = dofs.partitioner->locally_owned_size();
+      for (unsigned int c = 0; c < n_cells; ++c)
+        for (unsigned int i = 0; i < 8; ++i)
+          if (dofs.cell_indices[8 * c + i] >= n_owned)
+            touches_ghost[c] = true;
       cell_of_kernel.resize(n_cells);
       std::iota(cell_of_kernel.begin(), cell_of_kernel.end(), 0u);
       std::stable_sort(cell_of_kernel.begin(),
                        cell_of_kernel.end(),
                        [&](const unsigned int a, const unsigned int b) {
-                         return law_of_cell[a] < law_of_cell[b];
+                         return touches_ghost[a] != touches_ghost[b] ?
+                                  touches_ghost[b] :
+                                  law_of_cell[a] < law_of_cell[b];
                        });
+      n_interior = std::count(touches_ghost.begin(), touches_ghost.end(), false);
       kernel_of_cell.resize(n_cells);
       law_of_kernel.resize(n_cells);
       for (unsigned int k = 0; k < n_cells; ++k)
@@ -399,11 +410,16 @@ namespace GrainShear
                                    VectorType       &f,
                                    const double      dt,
                                    const VectorType *temperature,
-                                   VectorType       *heat_power)
+                                   VectorType       *heat_power,
+                                   const Cells       cells)
     {
+      const unsigned int begin = (cells == Cells::boundary) ? n_interior : 0;
+      const unsigned int end   = (cells == Cells::interior) ? n_interior : n_cells;
       return kernel == Kernel::batched ?
-               add_internal_forces_batched(u, f, dt, temperature, heat_power) :
-               add_internal_forces_scalar(u, f, dt, temperature, heat_power);
+               add_internal_forces_batched(u, f, dt, temperature, heat_power,
+                                           begin, end) :
+               add_internal_forces_scalar(u, f, dt, temperature, heat_power,
+                                          begin, end);
     }
 
     BulkForce::Sums
@@ -411,7 +427,9 @@ namespace GrainShear
                                           VectorType       &f,
                                           const double      dt,
                                           const VectorType *temperature,
-                                          VectorType       *heat_power)
+                                          VectorType       *heat_power,
+                                          const unsigned int cell_begin,
+                                          const unsigned int cell_end)
     {
       const double *u_local = u.begin();
       double       *f_local = f.begin();
@@ -421,12 +439,12 @@ namespace GrainShear
 
       for (const Block &block : blocks)
         {
-          const Materials::BulkLaw &law = laws->law(block.law);
-          for (unsigned int first = block.begin; first < block.end;
-               first += chunk_cells)
+          const Materials::BulkLaw &law   = laws->law(block.law);
+          const unsigned int        begin = std::max(block.begin, cell_begin);
+          const unsigned int        end   = std::min(block.end, cell_end);
+          for (unsigned int first = begin; first < end; first += chunk_cells)
             {
-              const unsigned int last =
-                std::min(first + chunk_cells, block.end);
+              const unsigned int last = std::min(first + chunk_cells, end);
               const unsigned int n_p = (last - first) * n_q;
               const std::size_t  p0  = std::size_t(first) * n_q;
               if (block.f_bar)
@@ -570,7 +588,9 @@ namespace GrainShear
                                            VectorType       &f,
                                            const double      dt,
                                            const VectorType *temperature,
-                                           VectorType       *heat_power)
+                                           VectorType       *heat_power,
+                                          const unsigned int cell_begin,
+                                          const unsigned int cell_end)
     {
       const double *u_local = u.begin();
       double       *f_local = f.begin();
@@ -592,14 +612,18 @@ namespace GrainShear
 
       for (const LaneRun &run : lane_runs)
         {
-          const Block *block = &blocks[block_of_kernel[run.begin]];
-          for (unsigned int first = run.begin; first < run.end;)
+          const unsigned int begin = std::max(run.begin, cell_begin);
+          const unsigned int end   = std::min(run.end, cell_end);
+          if (begin >= end)
+            continue;
+          const Block *block = &blocks[block_of_kernel[begin]];
+          for (unsigned int first = begin; first < end;)
             {
               // Batch b; lanes lo ... hi − 1 are this run's cells, the
               // others idle (F = I, the law of lane lo, results dropped).
               const unsigned int b  = first / width;
               const unsigned int lo = first % width;
-              const unsigned int hi = std::min(width, run.end - b * width);
+              const unsigned int hi = std::min(width, end - b * width);
               const unsigned int k0 = b * width;
               first                 = k0 + hi;
               in.lane_begin         = lo;

@@ -532,15 +532,28 @@ namespace GrainShear
     void
     TimeLoop::compute_internal_forces(const double dt)
     {
-      u.update_ghost_values();
+      // The ghost exchange of u runs while the cells that read no ghost
+      // value compute their forces; the others follow it.
+      u.update_ghost_values_start();
       // Zero the owned and the ghost entries: the cell loop adds into both.
       for (VectorType *v : {&f, &heat_power})
         std::fill(v->begin(),
                   v->begin() + v->locally_owned_size() +
                     v->get_partitioner()->n_ghost_indices(),
                   0.);
-      const auto sums =
-        bulk.add_internal_forces(u, f, dt, &temperature, &heat_power);
+      using Cells = Physics::BulkForce::Cells;
+      auto sums   = bulk.add_internal_forces(
+        u, f, dt, &temperature, &heat_power, Cells::interior);
+      u.update_ghost_values_finish();
+      {
+        const auto boundary = bulk.add_internal_forces(
+          u, f, dt, &temperature, &heat_power, Cells::boundary);
+        sums.stored_energy += boundary.stored_energy;
+        sums.plastic_power += boundary.plastic_power;
+        if (sums.n_failed == 0)
+          sums.failed_cell = boundary.failed_cell;
+        sums.n_failed += boundary.n_failed;
+      }
       if (with_cohesive)
         {
           // Nested in "Bulk - internal forces" when called from advance().

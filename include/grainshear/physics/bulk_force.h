@@ -80,7 +80,8 @@ namespace GrainShear
 
       /**
        * Build the tables for the locally owned cells of @p dofs. Cells are
-       * grouped by law; @p law_of_cell gives, per owned cell (DofTables order),
+       * grouped into those that read no ghost DoF and the others
+       * (Cells), and by law within each; @p law_of_cell gives, per owned cell (DofTables order),
        * the index into @p laws.
        */
       void
@@ -116,12 +117,24 @@ namespace GrainShear
        * plastic heating is added into @p heat_power (local storage, ghosts
        * included; the caller compresses).
        */
+      /// Which owned cells add_internal_forces() evaluates: all, those
+      /// that read no ghost DoF of @p u (interior), or the others
+      /// (boundary): the interior ones can run while the ghost values are
+      /// still being exchanged.
+      enum class Cells
+      {
+        all,
+        interior,
+        boundary
+      };
+
       Sums
       add_internal_forces(const VectorType &u,
                           VectorType       &f,
                           const double      dt,
                           const VectorType *temperature = nullptr,
-                          VectorType       *heat_power  = nullptr);
+                          VectorType       *heat_power  = nullptr,
+                          const Cells       cells       = Cells::all);
 
       /// Equivalent plastic strain and its rate of the last evaluation,
       /// averaged over owned cell @p c (owned-cell number).
@@ -186,19 +199,24 @@ namespace GrainShear
     private:
       static constexpr unsigned int width = Lanes::width;
 
-      /// The two kernels of add_internal_forces().
+      /// The two kernels of add_internal_forces(), on kernel cells
+      /// cell_begin ... cell_end − 1.
       Sums
       add_internal_forces_scalar(const VectorType &u,
                                  VectorType       &f,
                                  const double      dt,
                                  const VectorType *temperature,
-                                 VectorType       *heat_power);
+                                 VectorType       *heat_power,
+                                 const unsigned int cell_begin,
+                                 const unsigned int cell_end);
       Sums
       add_internal_forces_batched(const VectorType &u,
                                   VectorType       &f,
                                   const double      dt,
                                   const VectorType *temperature,
-                                  VectorType       *heat_power);
+                                  VectorType       *heat_power,
+                                 const unsigned int cell_begin,
+                                 const unsigned int cell_end);
 
       /// Index of value @p i of kernel cell @p k in a table with
       /// @p per_cell values per cell, in the batched layout.
@@ -271,6 +289,8 @@ namespace GrainShear
       std::vector<LaneRun>       lane_runs;
       const Materials::LawTable *laws    = nullptr;
       unsigned int               n_cells = 0;
+      /// Kernel cells 0 ... n_interior − 1 read no ghost DoF.
+      unsigned int n_interior = 0;
       std::vector<Block>         blocks;
       std::vector<unsigned int>
         cell_of_kernel; ///< owned-cell number of kernel cell
