@@ -33,7 +33,11 @@ target_include_directories(grainshear_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(grainshear_lib)
 # std::sqrt and friends need not set errno (nothing reads it): the
 # lane-parallel kernels (materials/lanes.h) then compile to vector
-# instructions. Results are unchanged: this is not -ffast-math.
+# instructions. No contraction into fused multiply-adds: the AVX2 and
+# AVX-512 clones of those kernels then round as the baseline x86-64 code
+# (the scalar kernel) does, so the two kernels agree to 1e-15
+# (tests/bulk_kernel_simd_vs_scalar). Neither flag is -ffast-math: results
+# of the baseline code are unchanged.
 target_compile_options(grainshear_lib PRIVATE -fno-math-errno -ffp-contract=off)
 
 add_executable(grainshear ${CMAKE_SOURCE_DIR}/source/main.cc)
