@@ -23,7 +23,6 @@
 #include <grainshear/materials/law_table.h>
 #include <grainshear/parameters/run_parameters.h>
 
-#include <cctype>
 #include <fstream>
 
 #include "tests.h"
@@ -32,29 +31,7 @@ using namespace dealii;
 using namespace GrainShear;
 using namespace GrainShear::Materials;
 
-namespace
-{
-  template <typename F>
-  std::string
-  refusal(const F &f)
-  {
-    try
-      {
-        f();
-      }
-    catch (const std::exception &e)
-      {
-        std::string what;
-        for (const char c : std::string(e.what()))
-          if (!std::isspace(static_cast<unsigned char>(c)))
-            what += c;
-          else if (!what.empty() && what.back() != ' ')
-            what += ' ';
-        return what;
-      }
-    return "accepted";
-  }
-} // namespace
+using GrainShearTests::refusal;
 
 int
 main()

@@ -33,7 +33,6 @@
 #include <grainshear/geometry/roughness.h>
 #include <grainshear/geometry/stack.h>
 
-#include <cctype>
 #include <fstream>
 #include <map>
 
@@ -84,28 +83,6 @@ namespace
   write(const std::string &name, const std::string &text)
   {
     std::ofstream(name) << text;
-  }
-
-  /// The message of the exception, white space collapsed.
-  template <typename F>
-  std::string
-  refusal(const F &f)
-  {
-    try
-      {
-        f();
-      }
-    catch (const ExceptionBase &e)
-      {
-        std::string what;
-        for (const char c : std::string(e.what()))
-          if (!std::isspace(static_cast<unsigned char>(c)))
-            what += c;
-          else if (!what.empty() && what.back() != ' ')
-            what += ' ';
-        return what;
-      }
-    return "accepted";
   }
 
   void
@@ -243,7 +220,7 @@ main(int argc, char **argv)
   for (const auto &[name, text, expected] : cases)
     {
       write(name, text);
-      const std::string what = refusal(read(name));
+      const std::string what = GrainShearTests::refusal(read(name));
       deallog << name << ": refused with the expected message "
               << (what.find(expected) != std::string::npos ? "yes" : "NO: " + what)
               << std::endl;

@@ -11,7 +11,6 @@
 
 #include <grainshear/geometry/polycrystal.h>
 
-#include <cctype>
 #include <fstream>
 
 #include "tests.h"
@@ -19,19 +18,7 @@
 using namespace dealii;
 using namespace GrainShear::Geometry;
 
-/// e.what() with every run of white space (deal.II wraps the message)
-/// replaced by one space.
-std::string
-flat(const std::string &s)
-{
-  std::string out;
-  for (const char c : s)
-    if (!std::isspace(static_cast<unsigned char>(c)))
-      out += c;
-    else if (!out.empty() && out.back() != ' ')
-      out += ' ';
-  return out;
-}
+using GrainShearTests::collapse_white_space;
 
 template <typename F>
 void
@@ -45,7 +32,7 @@ expect_error(const std::string &what, const std::string &needle, const F &f)
   catch (const std::exception &e)
     {
       deallog << what << ": refused, message names it "
-              << (flat(e.what()).find(needle) != std::string::npos)
+              << (collapse_white_space(e.what()).find(needle) != std::string::npos)
               << std::endl;
     }
 }

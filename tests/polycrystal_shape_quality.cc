@@ -22,7 +22,6 @@
 #include <deal.II/grid/tria.h>
 #include <grainshear/geometry/polycrystal.h>
 
-#include <cctype>
 #include <fstream>
 
 #include "tests.h"
@@ -96,13 +95,8 @@ main(int argc, char **argv)
       }
     catch (const ExceptionBase &e)
       {
-        // deal.II wraps the message: compare with white space collapsed
-        std::string what;
-        for (const char c : std::string(e.what()))
-          if (!std::isspace(static_cast<unsigned char>(c)))
-            what += c;
-          else if (!what.empty() && what.back() != ' ')
-            what += ' ';
+        const std::string what =
+          GrainShearTests::collapse_white_space(e.what());
         deallog
           << "threshold 0.99: refused, message names the parameter "
           << (what.find(

@@ -9,6 +9,7 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/utilities.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -61,6 +62,36 @@ namespace GrainShearTests
       }
     dealii::deallog.depth_console(0);
     dealii::deallog.precision(precision);
+  }
+
+  /// @p text with every run of white space replaced by one space: deal.II
+  /// wraps exception messages, so tests compare them in this form.
+  inline std::string
+  collapse_white_space(const std::string &text)
+  {
+    std::string out;
+    for (const char c : text)
+      if (!std::isspace(static_cast<unsigned char>(c)))
+        out += c;
+      else if (!out.empty() && out.back() != ' ')
+        out += ' ';
+    return out;
+  }
+
+  /// The message @p f throws (white space collapsed), or "accepted".
+  template <typename F>
+  std::string
+  refusal(const F &f)
+  {
+    try
+      {
+        f();
+      }
+    catch (const std::exception &e)
+      {
+        return collapse_white_space(e.what());
+      }
+    return "accepted";
   }
 } // namespace GrainShearTests
 
