@@ -58,7 +58,14 @@ namespace GrainShear
               "crack_face_depth_um",
               "min_shape_quality_target",
               "min_shape_quality_specimen",
-              "min_shape_quality_flyer"};
+              "min_shape_quality_flyer",
+              "min_element_quality_target",
+              "min_element_quality_specimen",
+              "min_element_quality_flyer",
+              "cells_target",
+              "cells_specimen",
+              "cells_flyer",
+              "remeshing_energy_J_per_m"};
     }
 
     std::vector<double>
@@ -110,7 +117,14 @@ namespace GrainShear
               1e6 * r.crack_face_depth,
               r.min_shape_quality[0],
               r.min_shape_quality[1],
-              r.min_shape_quality[2]};
+              r.min_shape_quality[2],
+              r.min_element_quality[0],
+              r.min_element_quality[1],
+              r.min_element_quality[2],
+              double(r.n_cells[0]),
+              double(r.n_cells[1]),
+              double(r.n_cells[2]),
+              r.remeshing_energy};
     }
 
     HistoryWriter::HistoryWriter(const std::string &filename,

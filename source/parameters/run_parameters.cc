@@ -26,6 +26,7 @@ namespace GrainShear
       loading.declare(prm);
       heat.declare(prm);
       time_stepping.declare(prm);
+      mesh_refinement.declare(prm);
       output.declare(prm);
       contact.declare(prm);
       prm.enter_subsection("Materials");

@@ -196,12 +196,10 @@ namespace GrainShear
       // Kernel order: first the interior cells (no ghost DoF), then the
       // cells that touch a ghost DoF, each sorted by law (stable, so mesh
       // order within a law); on one rank every cell is interior.
+      // (A hanging DoF counts as a ghost: it is set after the exchange.)
       std::vector<bool> touches_ghost(n_cells, false);
-      const unsigned int n_owned = dofs.partitioner->locally_owned_size();
       for (unsigned int c = 0; c < n_cells; ++c)
-        for (unsigned int i = 0; i < 8; ++i)
-          if (dofs.cell_indices[8 * c + i] >= n_owned)
-            touches_ghost[c] = true;
+        touches_ghost[c] = dofs.cell_reads_ghosts(c);
       cell_of_kernel.resize(n_cells);
       std::iota(cell_of_kernel.begin(), cell_of_kernel.end(), 0u);
       std::stable_sort(cell_of_kernel.begin(),
@@ -896,52 +894,63 @@ namespace GrainShear
                                state_old.size() + state_new.size());
     }
 
+    std::vector<double>
+    BulkForce::cell_record(const unsigned int c) const
+    {
+      const unsigned int k     = kernel_of_cell[c];
+      const Block       &block = blocks[block_of_kernel[k]];
+      const std::size_t  s0    = state_offset(k);
+      std::vector<double> values(state_old.begin() + s0,
+                                 state_old.begin() + s0 + n_q * block.n_state);
+      for (const auto *field :
+           {&plastic_strain, &plastic_strain_rate, &plastic_work_rate})
+        values.insert(values.end(),
+                      field->begin() + std::size_t(k) * n_q,
+                      field->begin() + std::size_t(k + 1) * n_q);
+      return values;
+    }
+
+    void
+    BulkForce::set_cell_record(const unsigned int             c,
+                               const ArrayView<const double> &values)
+    {
+      const unsigned int k       = kernel_of_cell[c];
+      const std::size_t  n_state = n_q * blocks[block_of_kernel[k]].n_state;
+      AssertThrow(values.size() == n_state + 3 * n_q,
+                  ExcMessage("A bulk history record of " +
+                             std::to_string(values.size()) +
+                             " values for a cell whose law keeps " +
+                             std::to_string(n_state + 3 * n_q) + "."));
+      const std::size_t s0 = state_offset(k);
+      std::copy(values.begin(), values.begin() + n_state, state_old.begin() + s0);
+      std::copy(values.begin(), values.begin() + n_state, state_new.begin() + s0);
+      auto from = values.begin() + n_state;
+      for (auto *field : {&plastic_strain, &plastic_strain_rate, &plastic_work_rate})
+        {
+          std::copy(from, from + n_q, field->begin() + std::size_t(k) * n_q);
+          from += n_q;
+        }
+    }
+
     void
     BulkForce::save_state(const DofTables &dofs, StateRecords &records) const
     {
-      std::vector<double> values;
-      for (const Block &block : blocks)
-        for (unsigned int k = block.begin; k < block.end; ++k)
-          {
-            const std::size_t s0 =
-              block.state_begin + std::size_t(k - block.begin) * n_q * block.n_state;
-            values.assign(state_old.begin() + s0,
-                          state_old.begin() + s0 + n_q * block.n_state);
-            for (const auto *field :
-                 {&plastic_strain, &plastic_strain_rate, &plastic_work_rate})
-              values.insert(values.end(),
-                            field->begin() + std::size_t(k) * n_q,
-                            field->begin() + std::size_t(k + 1) * n_q);
-            records.put(StateRecords::cell_key(
-                          dofs.active_cells[cell_of_kernel[k]]->id()),
-                        values);
-          }
+      for (unsigned int c = 0; c < n_cells; ++c)
+        records.put(StateRecords::cell_key(dofs.active_cells[c]->id()),
+                    cell_record(c));
     }
 
     void
     BulkForce::load_state(const DofTables &dofs, const StateRecords &records)
     {
-      for (const Block &block : blocks)
-        for (unsigned int k = block.begin; k < block.end; ++k)
-          {
-            const std::size_t s0 =
-              block.state_begin + std::size_t(k - block.begin) * n_q * block.n_state;
-            const std::size_t n_state = n_q * block.n_state;
-            const auto       &values  = records.get(
-              StateRecords::cell_key(dofs.active_cells[cell_of_kernel[k]]->id()),
-              n_state + 3 * n_q);
-            std::copy(values.begin(), values.begin() + n_state,
-                      state_old.begin() + s0);
-            std::copy(values.begin(), values.begin() + n_state,
-                      state_new.begin() + s0);
-            auto from = values.begin() + n_state;
-            for (auto *field :
-                 {&plastic_strain, &plastic_strain_rate, &plastic_work_rate})
-              {
-                std::copy(from, from + n_q, field->begin() + std::size_t(k) * n_q);
-                from += n_q;
-              }
-          }
+      for (unsigned int c = 0; c < n_cells; ++c)
+        {
+          const unsigned int k = kernel_of_cell[c];
+          const auto &values   = records.get(
+            StateRecords::cell_key(dofs.active_cells[c]->id()),
+            n_q * blocks[block_of_kernel[k]].n_state + 3 * n_q);
+          set_cell_record(c, values);
+        }
     }
   } // namespace Physics
 } // namespace GrainShear

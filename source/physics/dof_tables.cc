@@ -27,6 +27,9 @@ namespace GrainShear
 
       constraints.clear();
       constraints.reinit(locally_relevant);
+      // Hanging nodes first, then periodicity (as step-45): close() then
+      // writes every constraint in terms of unconstrained DoFs.
+      DoFTools::make_hanging_node_constraints(dof_handler, constraints);
       // Boundary ids 0 and 1 are x = 0 and x = L (Geometry::BoundaryId).
       std::vector<GridTools::PeriodicFacePair<DoFHandler<2>::cell_iterator>>
         pairs;
@@ -41,7 +44,24 @@ namespace GrainShear
       DoFTools::make_periodicity_constraints<2, 2, double>(pairs, constraints);
       constraints.close();
       build_tables();
+      any_hanging = Utilities::MPI::max(hanging_dof.empty() ? 0u : 1u,
+                                        dof_handler.get_communicator()) > 0;
     }
+
+    namespace
+    {
+      /// An identity constraint x_i = x_m (periodicity), as opposed to a
+      /// weighted one (a hanging node).
+      bool
+      is_identity(const AffineConstraints<double> &constraints,
+                  const types::global_dof_index    i)
+      {
+        const auto *entries = constraints.get_constraint_entries(i);
+        return entries != nullptr && entries->size() == 1 &&
+               std::abs((*entries)[0].second - 1.) < 1e-12 &&
+               constraints.get_inhomogeneity(i) == 0.;
+      }
+    } // namespace
 
     void
     DofTables::add_ghost_indices(
@@ -84,30 +104,103 @@ namespace GrainShear
                                 local.begin(),
                                 local.begin() + 4 * n_components);
           }
+
+      // The hanging DoFs the owned cells read, and their masters: the
+      // masters lie on the coarse neighbour across the owned cell's face,
+      // a ghost at worst, so they are local entries.
+      hanging_dof.clear();
+      hanging_begin.assign(1, 0);
+      hanging_master.clear();
+      hanging_weight.clear();
+      hanging_flag.assign(partitioner->locally_owned_size() +
+                            partitioner->n_ghost_indices(),
+                          false);
+      for (const auto &cell : active_cells)
+        {
+          cell->get_dof_indices(dofs);
+          for (const auto i : dofs)
+            {
+              if (!constraints.is_constrained(i) || is_identity(constraints, i))
+                continue;
+              const unsigned int h = partitioner->global_to_local(i);
+              if (hanging_flag[h])
+                continue;
+              hanging_flag[h] = true;
+              hanging_dof.push_back(h);
+              for (const auto &[m, w] : *constraints.get_constraint_entries(i))
+                {
+                  AssertThrow(ghosts.is_element(m) ||
+                                locally_owned.is_element(m),
+                              ExcMessage("The master DoF " + std::to_string(m) +
+                                         " of hanging DoF " + std::to_string(i) +
+                                         " is not a local entry."));
+                  hanging_master.push_back(partitioner->global_to_local(m));
+                  hanging_weight.push_back(w);
+                }
+              hanging_begin.push_back(hanging_master.size());
+            }
+        }
+    }
+
+    void
+    DofTables::condense(VectorType &f) const
+    {
+      double *const x = f.begin();
+      for (unsigned int i = 0; i < hanging_dof.size(); ++i)
+        {
+          const double value = x[hanging_dof[i]];
+          for (unsigned int j = hanging_begin[i]; j < hanging_begin[i + 1]; ++j)
+            x[hanging_master[j]] += hanging_weight[j] * value;
+          x[hanging_dof[i]] = 0.;
+        }
+    }
+
+    void
+    DofTables::distribute_hanging(VectorType &v) const
+    {
+      double *const x = v.begin();
+      for (unsigned int i = 0; i < hanging_dof.size(); ++i)
+        {
+          double value = 0.;
+          for (unsigned int j = hanging_begin[i]; j < hanging_begin[i + 1]; ++j)
+            value += hanging_weight[j] * x[hanging_master[j]];
+          x[hanging_dof[i]] = value;
+        }
+    }
+
+    bool
+    DofTables::cell_reads_ghosts(const unsigned int k) const
+    {
+      const unsigned int n_owned = partitioner->locally_owned_size();
+      for (unsigned int i = 0; i < 4 * n_components; ++i)
+        {
+          const unsigned int j = cell_indices[4 * n_components * k + i];
+          if (j >= n_owned || hanging_flag[j])
+            return true;
+        }
+      return false;
     }
 
     types::global_dof_index
     DofTables::master(const types::global_dof_index i) const
     {
-      if (const auto *entries = constraints.get_constraint_entries(i))
-        return (*entries)[0].first;
-      return i;
+      if (!constraints.is_constrained(i))
+        return i;
+      AssertThrow(is_identity(constraints, i),
+                  ExcMessage("DoF " + std::to_string(i) +
+                             " is a hanging node: a coupling beyond the cell "
+                             "neighbourhood (contact surface, grain boundary) "
+                             "cannot use it."));
+      return (*constraints.get_constraint_entries(i))[0].first;
     }
 
     unsigned int
     DofTables::resolved_local_index(const types::global_dof_index i) const
     {
       types::global_dof_index master = i;
-      if (const auto *entries = constraints.get_constraint_entries(i))
+      if (is_identity(constraints, i))
         {
-          AssertThrow(entries->size() == 1 &&
-                        std::abs((*entries)[0].second - 1.) < 1e-12 &&
-                        constraints.get_inhomogeneity(i) == 0.,
-                      ExcMessage(
-                        "DofTables supports only identity (periodic) "
-                        "constraints; found a weighted constraint on DoF " +
-                        std::to_string(i) + "."));
-          master = (*entries)[0].first;
+          master = (*constraints.get_constraint_entries(i))[0].first;
           AssertThrow(!constraints.is_constrained(master),
                       ExcMessage("Chained periodicity constraint on DoF " +
                                  std::to_string(i) + "."));

@@ -70,6 +70,7 @@ namespace GrainShear
               row_sum.local_element(temperature_dofs.index(c, a)) +=
                 std::abs(K[4 * a + b]);
         }
+      temperature_dofs.condense(row_sum);
       row_sum.compress(VectorOperation::add);
       double lambda_max = 0;
       for (unsigned int i = 0; i < row_sum.locally_owned_size(); ++i)
@@ -105,6 +106,7 @@ namespace GrainShear
                   K[4 * a] * T[0] + K[4 * a + 1] * T[1] + K[4 * a + 2] * T[2] +
                   K[4 * a + 3] * T[3];
             }
+          dofs->condense(flux);
           flux.compress(VectorOperation::add);
         }
       for (unsigned int i = 0; i < n; ++i)
@@ -112,6 +114,7 @@ namespace GrainShear
           dt * inverse_capacity.local_element(i) *
           (heat_power.local_element(i) + (conduct ? flux.local_element(i) : 0.));
       temperature.update_ghost_values();
+      dofs->distribute_hanging(temperature);
     }
 
     double

@@ -40,6 +40,8 @@ namespace GrainShear
                   v.local_element(dofs.index(c, node, d)) += m * value(c, d);
               }
           }
+        // Hanging nodes pass their share to their masters (Cᵀ M C by rows).
+        dofs.condense(v);
         v.compress(VectorOperation::add);
       }
     } // namespace

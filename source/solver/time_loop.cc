@@ -45,20 +45,35 @@ namespace GrainShear
     TimeLoop::setup()
     {
       TimerOutput::Scope scope(timer, "Setup - mesh, tables, initial state");
-      const auto        &stack   = run_parameters.stack;
-      const auto        &loading = run_parameters.loading;
+      build_mesh();
+      setup_offline_data();
+      initialize_state();
+      print_setup_report();
+    }
 
+    void
+    TimeLoop::build_mesh()
+    {
       const Geometry::StackMesh mesh =
         Geometry::make_stack_mesh(triangulation,
-                                  stack,
+                                  run_parameters.stack,
                                   run_parameters.polycrystal,
                                   run_parameters.roughness);
-      mesh_report = mesh.report;
-      grain_label = mesh.grain_label;
+      mesh_report          = mesh.report;
+      grain_label          = mesh.grain_label;
+      grain_of_coarse_cell = mesh.grain_of_coarse_cell;
+    }
+
+    void
+    TimeLoop::setup_offline_data()
+    {
+      const auto &stack   = run_parameters.stack;
+      const auto &loading = run_parameters.loading;
+
       // In a polycrystal only cells of the same grain (or of the same steel
       // body) are welded across x = 0/L; different grains meet there at a
       // grain boundary. A structured specimen is welded everywhere.
-      const auto &grain_of_coarse = mesh.grain_of_coarse_cell;
+      const auto &grain_of_coarse = grain_of_coarse_cell;
       const bool  polycrystal = stack.specimen_mesh == "polycrystal";
       const auto  weld = [&](const DoFHandler<2>::cell_iterator &a,
                             const DoFHandler<2>::cell_iterator &b) {
@@ -71,11 +86,11 @@ namespace GrainShear
       setup_couplings(grain_of_coarse);
 
       // Laws and densities per owned cell.
-      laws.set_grain_labels(mesh.grain_label);
+      laws.set_grain_labels(grain_label);
       const unsigned int n_owned = dofs.active_cells.size();
       grain_of_cell.assign(n_owned, numbers::invalid_unsigned_int);
       law_of_cell.resize(n_owned);
-      std::vector<double> density(n_owned);
+      density_of_cell.resize(n_owned);
       for (unsigned int c = 0; c < n_owned; ++c)
         {
           const auto &cell    = dofs.active_cells[c];
@@ -84,7 +99,7 @@ namespace GrainShear
             grain_of_cell[c] =
               grain_of_coarse[Geometry::coarse_cell_index(cell)];
           law_of_cell[c] = laws.law_index(specimen, grain_of_cell[c]);
-          density[c]     = laws.law(law_of_cell[c]).density();
+          density_of_cell[c] = laws.law(law_of_cell[c]).density();
         }
       bulk.reinit(dofs, laws, law_of_cell);
 
@@ -101,10 +116,8 @@ namespace GrainShear
       bulk.couple_temperature(temperature_dofs);
       temperature_dofs.initialize_vector(temperature);
       temperature_dofs.initialize_vector(heat_power);
-      temperature = run_parameters.heat.initial_temperature;
-      temperature.update_ghost_values();
 
-      Physics::assemble_lumped_mass(dofs, density, mass);
+      Physics::assemble_lumped_mass(dofs, density_of_cell, mass);
       mass.update_ghost_values();
       if (with_contact)
         contact.reinit(dofs, run_parameters.contact, mass);
@@ -189,21 +202,6 @@ namespace GrainShear
               }
           }
 
-      // Initial state: the specimen and the flyer move at v0, the target rests.
-      dofs.initialize_vector(u);
-      dofs.initialize_vector(f);
-      const Tensor<1, 2> v0 = loading.flyer_velocity();
-      Physics::initial_velocity(
-        dofs,
-        density,
-        [&](const unsigned int c) {
-          return dofs.active_cells[c]->material_id() == Geometry::Body::target ?
-                   Tensor<1, 2>() :
-                   v0;
-        },
-        mass,
-        v);
-
       // Stable time step: the smallest element transit time of the fastest
       // wave.
       wave_speed_of_cell.resize(n_owned);
@@ -214,9 +212,10 @@ namespace GrainShear
       stable_step.dt     = stable_step.safety * stable_step.transit;
       // The cohesive springs add to the highest frequency: with the bulk's
       // ω_b = 2/transit, Δt = safety · 2/√(ω_b² + ω_coh²).
-      Physics::CohesiveForce::StiffnessLimit springs;
-      const double bulk_dt      = stable_step.dt;
-      double       intrinsic_dt = bulk_dt;
+      Physics::CohesiveForce::StiffnessLimit &springs = cohesive_springs;
+      springs                  = Physics::CohesiveForce::StiffnessLimit();
+      bulk_time_step           = stable_step.dt;
+      intrinsic_time_step      = bulk_time_step;
       if (with_cohesive)
         {
           springs = cohesive.stiffness_limit(
@@ -228,7 +227,7 @@ namespace GrainShear
           const double omega_b   = 2. / stable_step.transit;
           const double dt      = stable_step.safety * 2. /
                             std::sqrt(omega_b * omega_b + springs.omega_squared);
-          intrinsic_dt = dt;
+          intrinsic_time_step = dt;
           if (!with_ties && dt < stable_step.dt)
             {
               stable_step.dt               = dt;
@@ -249,18 +248,44 @@ namespace GrainShear
 
       // Extrinsic grain boundaries: tied from the start, at this step.
       if (with_ties)
-        {
-          ties.reinit(dofs,
-                      run_parameters.cohesive,
-                      run_parameters.facet_strength,
-                      mass,
-                      stable_step.dt,
-                      grain_label);
-          ties.tie_velocities(v,
-                              nullptr,
-                              stable_step.dt,
-                              Physics::GrainBoundaryTies::Stage::initial);
-        }
+        ties.reinit(dofs,
+                    run_parameters.cohesive,
+                    run_parameters.facet_strength,
+                    mass,
+                    stable_step.dt,
+                    grain_label);
+      dofs.initialize_vector(u);
+      dofs.initialize_vector(v);
+      dofs.initialize_vector(f);
+    }
+
+    void
+    TimeLoop::initialize_state()
+    {
+      const auto &loading = run_parameters.loading;
+      temperature = run_parameters.heat.initial_temperature;
+      temperature.update_ghost_values();
+
+      // The specimen and the flyer move at v0, the target rests.
+      u = 0.;
+      const Tensor<1, 2> v0 = loading.flyer_velocity();
+      Physics::initial_velocity(
+        dofs,
+        density_of_cell,
+        [&](const unsigned int c) {
+          return dofs.active_cells[c]->material_id() == Geometry::Body::target ?
+                   Tensor<1, 2>() :
+                   v0;
+        },
+        mass,
+        v);
+      v.update_ghost_values();
+      dofs.distribute_hanging(v);
+      if (with_ties)
+        ties.tie_velocities(v,
+                            nullptr,
+                            stable_step.dt,
+                            Physics::GrainBoundaryTies::Stage::initial);
 
       // The step counter and the outputs must stay meaningful.
       const double n_steps =
@@ -295,6 +320,11 @@ namespace GrainShear
       initial_energy = first.kinetic_energy - first.half_kick_energy +
                        first.stored_energy + first.cohesive_stored_energy;
 
+    }
+
+    void
+    TimeLoop::print_setup_report()
+    {
       for (const auto &line : mesh_report)
         pcout << line << "\n";
       pcout << "Mesh: " << triangulation.n_global_active_cells() << " cells, "
@@ -323,9 +353,9 @@ namespace GrainShear
         pcout << "Grain boundaries: " << cohesive.n_facets() << " facets, "
               << 1e6 * cohesive.total_length()
               << " µm; initial stiffness k_n up to "
-              << 1e-15 * springs.normal_stiffness
+              << 1e-15 * cohesive_springs.normal_stiffness
               << " GPa/µm, stiffness ratio k_n h/E up to "
-              << springs.stiffness_ratio << " (lambda_cr "
+              << cohesive_springs.stiffness_ratio << " (lambda_cr "
               << (run_parameters.cohesive.initial_stiffness > 0 ?
                     "from the fixed initial stiffness" :
                     std::to_string(run_parameters.cohesive.lambda_cr))
@@ -333,9 +363,9 @@ namespace GrainShear
       // What the intrinsic springs cost, in either activation.
       if (with_cohesive && !with_ties)
         pcout << "Grain boundaries, intrinsic activation: the springs limit "
-              << "dt to " << 1e9 * intrinsic_dt << " ns, "
-              << bulk_dt / intrinsic_dt << " x below the bulk step "
-              << 1e9 * bulk_dt << " ns (Activation = extrinsic has no spring "
+              << "dt to " << 1e9 * intrinsic_time_step << " ns, "
+              << bulk_time_step / intrinsic_time_step << " x below the bulk step "
+              << 1e9 * bulk_time_step << " ns (Activation = extrinsic has no spring "
               << "limit)" << std::endl;
       if (with_ties)
         {
@@ -344,9 +374,9 @@ namespace GrainShear
                 << " points tied in " << stats.n_clusters
                 << " clusters of coincident nodes (up to "
                 << stats.max_cluster_size << " nodes); no spring limits dt "
-                << "(bulk step " << 1e9 * bulk_dt
+                << "(bulk step " << 1e9 * bulk_time_step
                 << " ns; intrinsic springs would limit it to "
-                << 1e9 * intrinsic_dt << " ns, " << bulk_dt / intrinsic_dt
+                << 1e9 * intrinsic_time_step << " ns, " << bulk_time_step / intrinsic_time_step
                 << " x below); released points' penalty "
                 << 1e-15 * stats.min_penalty << " to "
                 << 1e-15 * stats.max_penalty << " GPa/um" << std::endl;
@@ -546,6 +576,7 @@ namespace GrainShear
       auto sums   = bulk.add_internal_forces(
         u, f, dt, &temperature, &heat_power, Cells::interior);
       u.update_ghost_values_finish();
+      dofs.distribute_hanging(u);
       {
         const auto boundary = bulk.add_internal_forces(
           u, f, dt, &temperature, &heat_power, Cells::boundary);
@@ -588,6 +619,8 @@ namespace GrainShear
             ". Fields and histories up to the step before are in " +
             run_parameters.output.directory + "/.");
         }
+      dofs.condense(f);
+      temperature_dofs.condense(heat_power);
       f.compress(VectorOperation::add);
       heat_power.compress(VectorOperation::add);
       bulk.commit_state();
@@ -748,6 +781,9 @@ namespace GrainShear
         coh_failed,
         coh_n_failed,
         half_kick,
+        cells_target,
+        cells_specimen,
+        cells_flyer,
         n_sums
       };
       double local[n_sums] = {};
@@ -761,6 +797,8 @@ namespace GrainShear
           local[kinetic] +=
             0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
         }
+      for (const auto &cell : dofs.active_cells)
+        local[cells_target + cell->material_id()] += 1.;
       local[stored]    = stored_energy;
       local[half_kick] = half_kick_energy;
       local[boundary] = boundary_work;
@@ -787,8 +825,9 @@ namespace GrainShear
                           ArrayView<double>(global, n_sums));
 
       // Maxima per body: nodal temperature, point plastic strain rate, and
-      // −Q_shape of the cells in the current configuration (a minimum).
-      double maxima[9] = {0, 0, 0, 0, 0, 0, -1, -1, -1};
+      // −Q_shape and −Q_shape Q_size of the cells in the current
+      // configuration (minima).
+      double maxima[12] = {0, 0, 0, 0, 0, 0, -1, -1, -1, -1, -1, -1};
       for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
         {
           const auto        &cell = dofs.active_cells[c];
@@ -805,12 +844,15 @@ namespace GrainShear
             }
           maxima[3 + body] =
             std::max(maxima[3 + body], bulk.max_plastic_strain_rate(c));
-          maxima[6 + body] =
-            std::max(maxima[6 + body], -Geometry::quad_shape_quality(x));
+          const double q_shape = Geometry::quad_shape_quality(x);
+          maxima[6 + body]     = std::max(maxima[6 + body], -q_shape);
+          maxima[9 + body] =
+            std::max(maxima[9 + body],
+                     -q_shape * size_quality(quad_size(x), target_size(c)));
         }
-      Utilities::MPI::max(ArrayView<const double>(maxima, 9),
+      Utilities::MPI::max(ArrayView<const double>(maxima, 12),
                           comm,
-                          ArrayView<double>(maxima, 9));
+                          ArrayView<double>(maxima, 12));
 
       row.normal_velocity_rear      = global[normal] / L;
       row.transverse_velocity_rear  = global[transverse] / L;
@@ -868,12 +910,16 @@ namespace GrainShear
         row.cohesive_stored_energy +
         row.plastic_work + row.cohesive_dissipated_energy +
         row.grain_boundary_friction_work + row.contact_loss +
-        row.crack_contact_loss - initial_energy - row.boundary_work;
+        row.crack_contact_loss - initial_energy - row.boundary_work -
+        remeshing_energy;
+      row.remeshing_energy = remeshing_energy;
       for (unsigned int b = 0; b < 3; ++b)
         {
           row.max_temperature[b]         = maxima[b];
           row.max_plastic_strain_rate[b] = maxima[3 + b];
           row.min_shape_quality[b]       = -maxima[6 + b];
+          row.min_element_quality[b]     = -maxima[9 + b];
+          row.n_cells[b] = std::lround(global[cells_target + b]);
         }
       return row;
     }
@@ -1194,6 +1240,9 @@ namespace GrainShear
               if (step == inject_non_finite_at_step)
                 inject_non_finite_value();
               progress.update(current_time, step);
+              const auto &refinement = run_parameters.mesh_refinement;
+              if (refinement.enabled && step % refinement.interval == 0)
+                adapt_mesh();
               if (step_interval > 0 && step % step_interval == 0)
                 {
                   check_stability(false);
@@ -1279,6 +1328,7 @@ namespace GrainShear
       solver.put_value("initial time step", initial_time_step);
       solver.put_value("reported time step", reported_time_step);
       solver.put_value("initial energy", initial_energy);
+      solver.put_value("remeshing energy", remeshing_energy);
       solver.put_value("largest crack-face depth", largest_crack_face_depth);
       solver.put_value("next history", next_history);
       solver.put_value("next field", next_field);
@@ -1370,6 +1420,7 @@ namespace GrainShear
       initial_time_step        = solver.get_value<double>("initial time step");
       reported_time_step       = solver.get_value<double>("reported time step");
       initial_energy           = solver.get_value<double>("initial energy");
+      remeshing_energy         = solver.get_value<double>("remeshing energy");
       largest_crack_face_depth = solver.get_value<double>("largest crack-face depth");
       next_history             = solver.get_value<double>("next history");
       next_field               = solver.get_value<double>("next field");

@@ -79,8 +79,8 @@ namespace GrainShear
       /// Physics/Contact/Penetration stop × the polycrystal element size.
       double crack_face_depth = 0;
       /// E_kin − E_half-kick + E_stored + ψ_coh + W_plastic + D_coh +
-      /// W_friction + L_contact + L_crack − E_0 − W_boundary (J/m), E_0 with
-      /// its own half-kick term.
+      /// W_friction + L_contact + L_crack − E_0 − W_boundary − E_remeshing
+      /// (J/m), E_0 with its own half-kick term.
       double energy_balance_error = 0;
       /// Per body (target, specimen, flyer): largest nodal temperature (K)
       /// and largest equivalent plastic strain rate at a point (1/s).
@@ -91,6 +91,17 @@ namespace GrainShear
       /// 0 for a collapsed cell): how far the mesh has distorted (1 for an
       /// absent body).
       double min_shape_quality[3] = {1, 1, 1};
+      /// Per body: the smallest element quality Q = Q_shape · Q_size of
+      /// Eq. 7 in the current configuration, Q_size for the target size h*
+      /// the plastic work rate sets (Solver/Mesh refinement; h* is the
+      /// initial size where the steel does not flow).
+      double min_element_quality[3] = {1, 1, 1};
+      /// Active cells of the mesh (all ranks), per body.
+      unsigned int n_cells[3] = {0, 0, 0};
+      /// Change of E_kin − E_half-kick + E_stored caused by the mesh changes
+      /// so far (J/m): what the transfers of the fields between meshes add;
+      /// the energy balance error leaves it out.
+      double remeshing_energy = 0;
     };
 
     /// Column names of histories.csv, units in the names.

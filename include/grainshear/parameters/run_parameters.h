@@ -13,6 +13,7 @@
 #include <grainshear/output/field_output.h>
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/physics/loading.h>
+#include <grainshear/solver/mesh_refinement.h>
 #include <grainshear/solver/time_stepping.h>
 
 #include <array>
@@ -44,6 +45,7 @@ namespace GrainShear
       Physics::LoadingParameters     loading;
       Physics::HeatParameters        heat;
       Solver::TimeSteppingParameters time_stepping;
+      Solver::MeshRefinementParameters mesh_refinement;
       Output::OutputParameters       output;
 
       /// Declare every entry in @p prm, bound to the members above.

@@ -177,6 +177,18 @@ namespace GrainShear
         state_old.swap(state_new);
       }
 
+      /**
+       * Owned cell @p c's committed law history (n_q points in QGauss<2>(2)
+       * order, the law's history doubles of each point together) and then
+       * the last evaluation's ε^p, ε̇^p and Ẇ^p at its points: what a
+       * checkpoint or a mesh change carries (physics/history_transfer.h).
+       */
+      std::vector<double>
+      cell_record(const unsigned int c) const;
+      /// Set what cell_record() returns (old and new history alike).
+      void
+      set_cell_record(const unsigned int c, const ArrayView<const double> &values);
+
       /// The committed law history and the last evaluation's plastic
       /// fields of every owned cell, keyed by cell (checkpoints).
       void

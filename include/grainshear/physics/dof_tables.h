@@ -28,9 +28,21 @@ namespace GrainShear
      * MPI partitioner and, per locally owned cell, the local vector indices
      * of its 4 nodes x n components with periodic slaves
      * already replaced by their masters. The hot loops use these indices
-     * directly, so they never touch AffineConstraints. Only identity
-     * constraints (periodicity, u_slave = u_master) are supported; hanging
-     * nodes will need weighted entries here.
+     * directly, so they never touch AffineConstraints.
+     *
+     * Hanging nodes (an adaptively refined mesh; also a periodic face pair
+     * of two refinement levels) keep their own entries in the vectors and
+     * in the cell tables; their constraints x_h = Σ_j w_j x_j are applied
+     * around the explicit update as step-48 does for the lumped mass:
+     *  - condense(): a vector of nodal forces (or masses, momenta, heat
+     *    powers) before its compress(add): f_j += w_j f_h, f_h = 0, so that
+     *    the masters carry M = Cᵀ M C lumped by rows and fᵀ = Cᵀ f;
+     *  - distribute_hanging(): x_h = Σ w_j x_j on all local entries after
+     *    the ghost values of the masters are current.
+     * A hanging DoF has zero condensed mass, so the update leaves it alone
+     * and distribute_hanging() sets it. Cells with a hanging DoF are among
+     * those that read ghosts (cell_reads_ghosts()), so the bulk kernel runs
+     * them after the ghost exchange and the distribution.
      */
     class DofTables
     {
@@ -76,6 +88,37 @@ namespace GrainShear
         return resolved_local_index(i);
       }
 
+      /// Number of hanging DoFs among this rank's locally relevant ones.
+      unsigned int
+      n_hanging() const
+      {
+        return hanging_dof.size();
+      }
+
+      /// Whether any rank has a hanging DoF (collective at reinit()).
+      bool
+      has_hanging_nodes() const
+      {
+        return any_hanging;
+      }
+
+      /// f_j += w_j f_h, f_h = 0 for every locally relevant hanging DoF h,
+      /// on the local entries (owned and ghost) of @p f before its
+      /// compress(VectorOperation::add): condensation is linear, so each
+      /// rank can condense its own partial sums.
+      void
+      condense(VectorType &f) const;
+
+      /// x_h = Σ_j w_j x_j on every local entry (owned and ghost) of a
+      /// hanging DoF; the ghost values of @p x must be current.
+      void
+      distribute_hanging(VectorType &x) const;
+
+      /// Whether owned cell @p k reads a ghost DoF or a hanging DoF (whose
+      /// value distribute_hanging() sets after the ghost exchange).
+      bool
+      cell_reads_ghosts(const unsigned int k) const;
+
       /// A distributed vector with the ghost layer the cell loops need.
       void
       initialize_vector(VectorType &v) const;
@@ -109,11 +152,22 @@ namespace GrainShear
       std::vector<unsigned int> cell_indices;
 
     private:
+      /// Hanging DoFs (local indices) and their masters' local indices and
+      /// weights, in compressed rows: masters of hanging_dof[i] are
+      /// hanging_master[hanging_begin[i] ... hanging_begin[i+1] − 1].
+      std::vector<unsigned int> hanging_dof;
+      std::vector<unsigned int> hanging_begin;
+      std::vector<unsigned int> hanging_master;
+      std::vector<double>       hanging_weight;
+      std::vector<bool>         hanging_flag; ///< per local index
+      bool                      any_hanging = false;
+
       /// Partitioner on the ghost set, and the cell index tables.
       void
       build_tables();
 
-      /// Local index of the master of a (possibly constrained) global DoF.
+      /// Local index of the master of a global DoF under an identity
+      /// (periodic) constraint; a hanging DoF's own local index.
       unsigned int
       resolved_local_index(const types::global_dof_index i) const;
     };

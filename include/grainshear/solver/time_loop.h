@@ -19,7 +19,9 @@
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/solver/time_stepping.h>
 
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
@@ -31,6 +33,11 @@ namespace GrainShear
   {
     using namespace dealii;
     using Physics::VectorType;
+
+    /// Mean edge length P / 4 of a quadrilateral (deal.II vertex order):
+    /// the element size h_k of Solver/Mesh refinement.
+    double
+    quad_size(const std::array<Point<2>, 4> &x);
 
     /// Thrown when a run goes unstable; the message says where and when.
     class SimulationUnstable : public std::runtime_error
@@ -94,6 +101,22 @@ namespace GrainShear
       {
         inject_non_finite_at_step = step;
       }
+
+      /**
+       * Adapt the mesh of the anvils by the plastic work rate (Solver/Mesh
+       * refinement; doc/adaptivity.md): flag, save the state, refine and
+       * coarsen (p4est's 2:1 balance, repartitioned with weights), rebuild
+       * the offline data, restore the state. Collective; returns whether
+       * the mesh changed. run() calls it every Interval steps.
+       */
+      bool
+      adapt_mesh();
+
+      /// The same with the decision per owned cell (DofTables order) given
+      /// by @p decide instead of the criterion (tests); specimen cells are
+      /// never changed.
+      bool
+      adapt_mesh(const std::function<RefinementDecision(unsigned int)> &decide);
 
       /// One time step (no output, no checks): for tests and benchmarks.
       void
@@ -223,6 +246,40 @@ namespace GrainShear
       }
 
     private:
+      /**
+       * The solver's lifecycle (as step-69 separates offline data from
+       * state): build_mesh() makes the triangulation and what is known per
+       * coarse cell; setup_offline_data() builds everything that is fixed
+       * until the mesh changes (DoF tables, ghost sets, laws per cell,
+       * lumped and inverse mass, damping, interface cells, contact
+       * surfaces, grain-boundary tables, Δt) and sizes the state vectors;
+       * initialize_state() sets the initial conditions. A mesh change
+       * (adapt_mesh()) keeps the mesh's coarse data, saves the state,
+       * changes the mesh, runs setup_offline_data() again and restores the
+       * state.
+       */
+      void
+      build_mesh();
+      void
+      setup_offline_data();
+      void
+      initialize_state();
+      /// What setup() built, on rank 0.
+      void
+      print_setup_report();
+
+      /// h* of owned cell @p c (m): Solver/Mesh refinement's target size
+      /// for its plastic work rate, its initial size in the ceramic.
+      double
+      target_size(const unsigned int c) const;
+      /// The vertices of owned cell @p c in the current configuration.
+      std::array<Point<2>, 4>
+      current_vertices(const unsigned int c) const;
+      /// E_kin − E_half-kick + E_stored + ψ_coh (J/m, collective): what a
+      /// mesh change may alter.
+      double
+      mechanical_energy() const;
+
       /// Couplings beyond the cell neighbourhood (grain boundaries, contact
       /// interfaces): their partner DoFs become extra ghosts, then their
       /// tables are built. Before any vector is initialized.
@@ -318,6 +375,13 @@ namespace GrainShear
         component_of_dof; ///< 0: x, 1: y, per owned DoF
 
       std::vector<std::string> mesh_report; ///< what the mesh builder said
+      /// Per coarse cell its grain (invalid in steel), from the mesh builder.
+      std::vector<unsigned int> grain_of_coarse_cell;
+      std::vector<double> density_of_cell; ///< per owned cell (kg/m^3)
+      /// The grain boundaries' stiffest spring and the steps with and
+      /// without it, as setup_offline_data() found them (for the report).
+      Physics::CohesiveForce::StiffnessLimit cohesive_springs;
+      double bulk_time_step = 0, intrinsic_time_step = 0;
       /// Per grain, a label independent of the mesh (strengths per boundary).
       std::vector<std::uint64_t> grain_label;
 
@@ -334,6 +398,8 @@ namespace GrainShear
       double         plastic_work  = 0; ///< local, accumulated ∫ Ẇ^p dV dt
       double         boundary_work = 0; ///< local, accumulated
       double         boundary_power = 0; ///< local, at the current step
+      /// Change of mechanical_energy() by the mesh changes so far (global).
+      double         remeshing_energy = 0;
       /// Local ½ Σ m |½Δt f/m|² of the step's second half kick: what the
       /// full-step kinetic energy holds beyond the leapfrog's conserved one.
       double         half_kick_energy = 0;

@@ -1,0 +1,298 @@
+// The time loop's mesh changes (TimeLoop::adapt_mesh()): flag, save the
+// state, refine and coarsen, rebuild the offline data, restore the state.
+// doc/adaptivity.md describes the choices.
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/distributed/cell_data_transfer.templates.h>
+#include <deal.II/distributed/solution_transfer.h>
+#include <grainshear/geometry/polycrystal.h>
+#include <grainshear/geometry/stack.h>
+#include <grainshear/physics/history_transfer.h>
+#include <grainshear/solver/time_loop.h>
+
+#include <iomanip>
+#include <sstream>
+
+namespace GrainShear
+{
+  namespace Solver
+  {
+    using namespace dealii;
+
+    double
+    quad_size(const std::array<Point<2>, 4> &x)
+    {
+      // deal.II vertex order: edges 0-1, 1-3, 3-2, 2-0.
+      return 0.25 * (x[0].distance(x[1]) + x[1].distance(x[3]) +
+                     x[3].distance(x[2]) + x[2].distance(x[0]));
+    }
+
+    double
+    TimeLoop::target_size(const unsigned int c) const
+    {
+      const auto             &cell = dofs.active_cells[c];
+      std::array<Point<2>, 4> x;
+      for (unsigned int a = 0; a < 4; ++a)
+        x[a] = cell->vertex(a);
+      const double initial_size = quad_size(x) * double(1u << cell->level());
+      if (cell->material_id() == Geometry::Body::specimen)
+        return initial_size;
+      return run_parameters.mesh_refinement.target_size(
+        bulk.cell_plastic_work_rate(c), initial_size);
+    }
+
+    std::array<Point<2>, 4>
+    TimeLoop::current_vertices(const unsigned int c) const
+    {
+      const auto             &cell = dofs.active_cells[c];
+      std::array<Point<2>, 4> x;
+      for (unsigned int a = 0; a < 4; ++a)
+        {
+          x[a] = cell->vertex(a);
+          for (unsigned int d = 0; d < 2; ++d)
+            x[a][d] += u.local_element(dofs.index(c, a, d));
+        }
+      return x;
+    }
+
+    double
+    TimeLoop::mechanical_energy() const
+    {
+      double local = stored_energy - half_kick_energy;
+      for (unsigned int i = 0; i < v.locally_owned_size(); ++i)
+        local +=
+          0.5 * mass.local_element(i) * v.local_element(i) * v.local_element(i);
+      if (with_cohesive)
+        local += cohesive_sums.stored_energy;
+      return Utilities::MPI::sum(local, comm);
+    }
+
+    bool
+    TimeLoop::adapt_mesh()
+    {
+      const auto &prm = run_parameters.mesh_refinement;
+      u.update_ghost_values();
+      dofs.distribute_hanging(u);
+      return adapt_mesh([&](const unsigned int c) {
+        const auto &cell = dofs.active_cells[c];
+        if (cell->material_id() == Geometry::Body::specimen)
+          return RefinementDecision::keep;
+        return refinement_decision(prm,
+                                   quad_size(current_vertices(c)),
+                                   target_size(c),
+                                   cell->level());
+      });
+    }
+
+    namespace
+    {
+      /// One rank's saved sections, as bytes (for an all-gather).
+      std::string
+      to_bytes(const Physics::StateRecords &records)
+      {
+        std::ostringstream out(std::ios::binary);
+        records.write(out);
+        return out.str();
+      }
+    } // namespace
+
+    bool
+    TimeLoop::adapt_mesh(
+      const std::function<RefinementDecision(unsigned int)> &decide)
+    {
+      TimerOutput::Scope scope(timer, "Mesh - adaptation");
+      const auto        &prm = run_parameters.mesh_refinement;
+
+      // 1. Flags. The ceramic never changes: its grain boundaries, their
+      // facets and strengths stay as they are (and their keys with them).
+      for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+        {
+          const auto &cell = dofs.active_cells[c];
+          if (cell->material_id() == Geometry::Body::specimen)
+            continue;
+          const RefinementDecision d = decide(c);
+          if (d == RefinementDecision::refine && cell->level() < int(prm.max_levels))
+            cell->set_refine_flag();
+          else if (d == RefinementDecision::coarsen && cell->level() > 0)
+            cell->set_coarsen_flag();
+        }
+      triangulation.prepare_coarsening_and_refinement();
+      // p4est's 2:1 balance may ask for more: it must never reach the
+      // specimen (its mesh is fixed) beyond the cells next to it.
+      unsigned int n_flagged[2] = {0, 0};
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            if (cell->refine_flag_set())
+              {
+                AssertThrow(cell->material_id() != Geometry::Body::specimen,
+                            ExcMessage("Mesh refinement reached the specimen."));
+                ++n_flagged[0];
+              }
+            else if (cell->coarsen_flag_set())
+              ++n_flagged[1];
+          }
+      Utilities::MPI::sum(ArrayView<const unsigned int>(n_flagged, 2),
+                          comm,
+                          ArrayView<unsigned int>(n_flagged, 2));
+      if (n_flagged[0] + n_flagged[1] == 0)
+        return false;
+
+      const double                   energy_before = mechanical_energy();
+      const types::global_cell_index cells_before =
+        triangulation.n_global_active_cells();
+
+      // 2. Save the state. Nodal fields with their periodic slaves and
+      // hanging nodes current (the transfer reads every DoF of a cell).
+      dofs.distribute_slaves(u);
+      dofs.distribute_slaves(v);
+      temperature_dofs.distribute_slaves(temperature);
+      parallel::distributed::SolutionTransfer<2, VectorType> nodal_transfer(
+        dofs.dof_handler);
+      parallel::distributed::SolutionTransfer<2, VectorType>
+        temperature_transfer(temperature_dofs.dof_handler);
+      nodal_transfer.prepare_for_coarsening_and_refinement(
+        std::vector<const VectorType *>{&u, &v});
+      temperature_transfer.prepare_for_coarsening_and_refinement(temperature);
+
+      // Quadrature-point history: physics/history_transfer.h.
+      using Records = std::vector<std::vector<double>>;
+      Records records(triangulation.n_active_cells());
+      for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+        records[dofs.active_cells[c]->active_cell_index()] = bulk.cell_record(c);
+      parallel::distributed::CellDataTransfer<2, 2, Records> history_transfer(
+        triangulation,
+        /*transfer_variable_size_data=*/true,
+        [](const Triangulation<2>::cell_iterator &,
+           const std::vector<double> &parent) {
+          return Physics::HistoryTransfer::refine(parent);
+        },
+        [](const Triangulation<2>::cell_iterator &,
+           const Records &children) {
+          return Physics::HistoryTransfer::coarsen(children);
+        });
+      history_transfer.prepare_for_coarsening_and_refinement(records);
+
+      // The couplings' states are keyed independently of the partition
+      // (facets, sums): every rank gets every rank's pieces, as a
+      // checkpoint read back on the same ranks would.
+      std::vector<std::pair<std::string, std::string>> couplings;
+      {
+        Physics::StateRecords state;
+        state.name = "grain boundaries";
+        if (with_cohesive)
+          cohesive.save_state(state);
+        couplings.emplace_back(state.name, to_bytes(state));
+        state      = Physics::StateRecords();
+        state.name = "ties";
+        if (with_ties)
+          ties.save_state(state);
+        couplings.emplace_back(state.name, to_bytes(state));
+        state      = Physics::StateRecords();
+        state.name = "contact";
+        if (with_contact)
+          contact.save_state(state);
+        couplings.emplace_back(state.name, to_bytes(state));
+        state      = Physics::StateRecords();
+        state.name = "crack faces";
+        if (with_crack)
+          crack.save_state(state);
+        couplings.emplace_back(state.name, to_bytes(state));
+      }
+      std::vector<Physics::StateRecords> restored;
+      const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
+      const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+      for (const auto &[name, bytes] : couplings)
+        {
+          const auto                         all = Utilities::MPI::all_gather(comm, bytes);
+          std::vector<Physics::StateRecords> pieces(all.size());
+          for (unsigned int r = 0; r < all.size(); ++r)
+            {
+              std::istringstream in(all[r], std::ios::binary);
+              pieces[r].read(in, name + " (mesh change)");
+            }
+          restored.push_back(
+            Physics::StateRecords::merge(pieces, rank, n_ranks, name));
+        }
+
+      // 3. Refine, coarsen and repartition, a plastic steel cell weighing
+      // more than an elastic one.
+      std::vector<double> weight_of_cell(triangulation.n_active_cells(), 1.);
+      for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+        if (dofs.active_cells[c]->material_id() != Geometry::Body::specimen &&
+            bulk.max_plastic_strain_rate(c) > 0.)
+          weight_of_cell[dofs.active_cells[c]->active_cell_index()] =
+            prm.plastic_cell_weight;
+      const boost::signals2::scoped_connection weights =
+        triangulation.signals.weight.connect(
+          [&](const Triangulation<2>::cell_iterator &cell,
+              const Triangulation<2>::CellStatus     status) -> unsigned int {
+            const auto active =
+              (status == Triangulation<2>::CELL_COARSEN) ? cell->child(0) : cell;
+            return std::lround(1000. *
+                               weight_of_cell[active->active_cell_index()]);
+          });
+      triangulation.execute_coarsening_and_refinement();
+
+      // 4. The offline data of the new mesh, then the state into it.
+      setup_offline_data();
+      for (VectorType *field : {&u, &v})
+        field->zero_out_ghost_values();
+      std::vector<VectorType *> nodal{&u, &v};
+      nodal_transfer.interpolate(nodal);
+      temperature.zero_out_ghost_values();
+      temperature_transfer.interpolate(temperature);
+      for (VectorType *field : {&u, &v})
+        {
+          field->update_ghost_values();
+          dofs.distribute_hanging(*field);
+        }
+      temperature.update_ghost_values();
+      temperature_dofs.distribute_hanging(temperature);
+
+      records.assign(triangulation.n_active_cells(), {});
+      history_transfer.unpack(records);
+      const auto restore_history = [&]() {
+        for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+          bulk.set_cell_record(
+            c, records[dofs.active_cells[c]->active_cell_index()]);
+      };
+      restore_history();
+      if (with_cohesive)
+        cohesive.load_state(restored[0]);
+      if (with_ties)
+        ties.load_state(restored[1]);
+      if (with_contact)
+        contact.load_state(restored[2]);
+      if (with_crack)
+        crack.load_state(restored[3]);
+
+      // The forces of the new mesh at the same instant: no time passes, so
+      // the laws answer elastically from their history (Δt = 0), which the
+      // evaluation must not overwrite (its ε̇^p, Ẇ^p would read 0).
+      compute_internal_forces(0.);
+      restore_history();
+      half_kick_energy = 0.;
+      for (unsigned int i = 0; i < f.locally_owned_size(); ++i)
+        half_kick_energy += 0.125 * stable_step.dt * stable_step.dt *
+                            f.local_element(i) * f.local_element(i) *
+                            inverse_mass.local_element(i);
+
+      // The step of the new mesh (setup_offline_data() took the reference
+      // one), in the current configuration.
+      initial_time_step = stable_step.dt;
+      update_time_step();
+
+      const double change = mechanical_energy() - energy_before;
+      remeshing_energy += change;
+      pcout << "Mesh at t = " << std::setprecision(4) << 1e6 * current_time
+              << " us (step " << step << "): " << n_flagged[0]
+              << " cells refined, " << n_flagged[1] << " coarsened, "
+              << cells_before << " -> " << triangulation.n_global_active_cells()
+              << " cells; dt " << 1e9 * stable_step.dt
+              << " ns; energy change " << std::setprecision(3) << change
+              << " J/m" << std::endl;
+      return true;
+    }
+  } // namespace Solver
+} // namespace GrainShear

@@ -1,0 +1,91 @@
+#include <grainshear/solver/mesh_refinement.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace GrainShear
+{
+  namespace Solver
+  {
+    using namespace dealii;
+
+    void
+    MeshRefinementParameters::declare(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Solver");
+      prm.enter_subsection("Mesh refinement");
+      prm.add_parameter(
+        "Adaptive",
+        enabled,
+        "Refine and coarsen the steel anvils during the run by the plastic "
+        "work rate (Sec. 2.2.1; doc/adaptivity.md): a cell's target size is "
+        "h* = h_0 min(1, (Reference plastic work rate / Ẇ^p)^(1/2)), h_0 its "
+        "initial size. The ceramic keeps its mesh.",
+        Patterns::Bool());
+      prm.add_parameter("Interval",
+                        interval,
+                        "Steps between two adaptations of the mesh.",
+                        Patterns::Integer(1));
+      prm.add_parameter("Maximum levels",
+                        max_levels,
+                        "Largest number of refinements of a cell of the "
+                        "initial mesh (each halves its size and about "
+                        "halves the stable step).",
+                        Patterns::Integer(0, 8));
+      prm.add_parameter(
+        "Reference plastic work rate",
+        reference_work_rate,
+        "Ẇ_ref (GPa/µs = 1e15 W/m^3): cells that flow at 4 Ẇ_ref want half "
+        "their initial size, at 16 Ẇ_ref a quarter. Hampden steel at its "
+        "yield stress of 1 GPa and a plastic strain rate of 1e5 /s works at "
+        "0.1 GPa/µs.",
+        Patterns::Double(0.));
+      prm.add_parameter(
+        "Size tolerance",
+        size_tolerance,
+        "A cell is refined when its size h_k (the mean edge length in the "
+        "current configuration) exceeds tolerance · h*; four siblings are "
+        "coarsened when twice their sizes stay below tolerance · h*.",
+        Patterns::Double(1.));
+      prm.add_parameter(
+        "Plastic cell weight",
+        plastic_cell_weight,
+        "Cost of a steel cell that flows (its points run the return "
+        "mapping) relative to an elastic cell, for the load balance after "
+        "an adaptation (contrib/benchmark_point_laws measures it).",
+        Patterns::Double(1.));
+      prm.leave_subsection();
+      prm.leave_subsection();
+    }
+
+    double
+    MeshRefinementParameters::target_size(const double work_rate,
+                                          const double initial_size) const
+    {
+      const double reference = 1e15 * reference_work_rate;
+      if (!(work_rate > reference))
+        return initial_size;
+      return initial_size * std::sqrt(reference / work_rate);
+    }
+
+    RefinementDecision
+    refinement_decision(const MeshRefinementParameters &prm,
+                        const double                    size,
+                        const double                    target,
+                        const unsigned int              level)
+    {
+      if (size > prm.size_tolerance * target && level < prm.max_levels)
+        return RefinementDecision::refine;
+      if (level > 0 && 2. * size < prm.size_tolerance * target)
+        return RefinementDecision::coarsen;
+      return RefinementDecision::keep;
+    }
+
+    double
+    size_quality(const double size, const double target, const double eta)
+    {
+      const double l = std::log(size / target);
+      return std::exp(-eta * eta * l * l);
+    }
+  } // namespace Solver
+} // namespace GrainShear
