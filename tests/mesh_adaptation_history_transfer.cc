@@ -9,12 +9,14 @@
 //   to round-off (bound 1e-12 relative);
 // - coarsening copies a child's point, never averages: max eps^p never
 //   grows, and every point's det F^p = 1 (checked to 1e-12) as the
-//   isochoric flow rule makes it;
-// - the velocities and displacements are interpolated (Q1 into Q1 on
-//   refinement is exact), so refining changes E_kin + E_stored only
-//   through the stored energy of the new points (a few 1e-4 of E_0 at
-//   most); the remeshing energy column books it, so the energy balance
-//   error stays what it was (printed relative to E_0).
+//   isochoric flow rule makes it; coarsening what was refined without
+//   motion takes back the very points the refinement copied, so int eps^p
+//   dV returns to its value before (1e-12);
+// - velocities are interpolated on refinement and averaged by momentum on
+//   coarsening (physics/history_transfer.h), which never raises the
+//   kinetic energy: the remeshing energy column (printed relative to E_0)
+//   only decreases, and the energy balance error, which leaves it out,
+//   stays what it was after the impact.
 // The printed values are the same on 1 and 2 ranks (repartitioning after
 // each change).
 #include <grainshear/materials/j2_thermoviscoplastic.h>
@@ -132,9 +134,10 @@ main(int argc, char **argv)
         if (d == RefinementDecision::refine)
           dealii::deallog << ", int eps^p dV kept to 1e-12: "
                           << (std::abs(change) < 1e-12);
-        else
-          dealii::deallog << ", int eps^p dV changed by " << std::setprecision(3)
-                          << change << std::setprecision(6);
+        else // back to the points the refinements copied
+          dealii::deallog << ", int eps^p dV back to the start to 1e-12: "
+                          << (std::abs((now.integral - start.integral) /
+                                       start.integral) < 1e-12);
         dealii::deallog << ", max eps^p " << now.max << " (never above "
                         << start.max << ": " << (now.max <= start.max)
                         << "), |det Fp - 1| < 1e-12: " << (now.det_error < 1e-12)

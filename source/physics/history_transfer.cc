@@ -67,6 +67,34 @@ namespace GrainShear
           }
         return parent;
       }
+
+      std::vector<double>
+      coarsen_momenta(const std::vector<std::vector<double>> &children)
+      {
+        AssertThrow(children.size() == 4,
+                    dealii::ExcMessage("Coarsening needs four children."));
+        std::vector<double> parent(8, 0.);
+        for (unsigned int child = 0; child < 4; ++child)
+          {
+            AssertThrow(children[child].size() == 8,
+                        dealii::ExcMessage("A child's nodal momenta must be "
+                                           "8 values."));
+            for (unsigned int a = 0; a < 4; ++a)
+              {
+                // The child's node a in the parent's unit square.
+                const double xi  = 0.5 * ((child % 2) + (a % 2));
+                const double eta = 0.5 * ((child / 2) + (a / 2));
+                for (unsigned int b = 0; b < 4; ++b)
+                  {
+                    const double N = ((b % 2) ? xi : 1. - xi) *
+                                     ((b / 2) ? eta : 1. - eta);
+                    for (unsigned int d = 0; d < 2; ++d)
+                      parent[2 * b + d] += N * children[child][2 * a + d];
+                  }
+              }
+          }
+        return parent;
+      }
     } // namespace HistoryTransfer
   }   // namespace Physics
 } // namespace GrainShear

@@ -8,6 +8,7 @@
 #include <grainshear/geometry/polycrystal.h>
 #include <grainshear/geometry/stack.h>
 #include <grainshear/physics/history_transfer.h>
+#include <grainshear/physics/lumped_mass.h>
 #include <grainshear/solver/time_loop.h>
 
 #include <iomanip>
@@ -53,6 +54,38 @@ namespace GrainShear
             x[a][d] += u.local_element(dofs.index(c, a, d));
         }
       return x;
+    }
+
+    bool
+    TimeLoop::refinement_reaches_specimen(const unsigned int c) const
+    {
+      // Across a bonded interface p4est keeps neighbours within one level
+      // (also at vertices), and the specimen stays at level 0: a cell of
+      // level l may be refined only if its children, of level l + 1, keep
+      // the bands of levels 1 ... l in between, of widths h_0/2, h_0/4 ...:
+      // a distance from the interface of at least h_0 (1 − 2^−l).
+      const auto &stack = run_parameters.stack;
+      const auto &cell  = dofs.active_cells[c];
+      const int   level = cell->level();
+      if (level == 0)
+        return false;
+      std::vector<double> interfaces;
+      if (stack.target_interface == "bonded")
+        interfaces.push_back(1e-6 * stack.anvil_height_um);
+      if (stack.with_flyer && stack.flyer_interface == "bonded")
+        interfaces.push_back(
+          1e-6 * (stack.anvil_height_um + stack.specimen_height_um + stack.gap_um));
+      std::array<Point<2>, 4> x;
+      for (unsigned int a = 0; a < 4; ++a)
+        x[a] = cell->vertex(a);
+      const double initial_size = quad_size(x) * double(1u << level);
+      const double needed = initial_size * (1. - std::pow(0.5, level)) -
+                            1e-6 * initial_size;
+      for (const double y : interfaces)
+        for (const auto &p : x)
+          if (std::abs(p[1] - y) < needed)
+            return true;
+      return false;
     }
 
     double
@@ -103,6 +136,13 @@ namespace GrainShear
       TimerOutput::Scope scope(timer, "Mesh - adaptation");
       const auto        &prm = run_parameters.mesh_refinement;
 
+      // Refinement keeps the discrete body: new vertices at the midpoints
+      // of the straight reference edges, not on the charts of the rough
+      // surfaces (which would move material in or out, kink the current
+      // surface by the chart's sagitta and make the contact push it back;
+      // the profiles are given at the initial surface nodes anyway).
+      triangulation.set_all_manifold_ids(numbers::flat_manifold_id);
+
       // 1. Flags. The ceramic never changes: its grain boundaries, their
       // facets and strengths stay as they are (and their keys with them).
       for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
@@ -111,7 +151,9 @@ namespace GrainShear
           if (cell->material_id() == Geometry::Body::specimen)
             continue;
           const RefinementDecision d = decide(c);
-          if (d == RefinementDecision::refine && cell->level() < int(prm.max_levels))
+          if (d == RefinementDecision::refine &&
+              cell->level() < int(prm.max_levels) &&
+              !refinement_reaches_specimen(c))
             cell->set_refine_flag();
           else if (d == RefinementDecision::coarsen && cell->level() > 0)
             cell->set_coarsen_flag();
@@ -119,22 +161,22 @@ namespace GrainShear
       triangulation.prepare_coarsening_and_refinement();
       // p4est's 2:1 balance may ask for more: it must never reach the
       // specimen (its mesh is fixed) beyond the cells next to it.
-      unsigned int n_flagged[2] = {0, 0};
+      unsigned int n_flagged[3] = {0, 0, 0}; // refined, coarsened, specimen
       for (const auto &cell : triangulation.active_cell_iterators())
         if (cell->is_locally_owned())
           {
             if (cell->refine_flag_set())
-              {
-                AssertThrow(cell->material_id() != Geometry::Body::specimen,
-                            ExcMessage("Mesh refinement reached the specimen."));
-                ++n_flagged[0];
-              }
+              ++n_flagged[cell->material_id() == Geometry::Body::specimen ? 2 : 0];
             else if (cell->coarsen_flag_set())
               ++n_flagged[1];
           }
-      Utilities::MPI::sum(ArrayView<const unsigned int>(n_flagged, 2),
+      Utilities::MPI::sum(ArrayView<const unsigned int>(n_flagged, 3),
                           comm,
-                          ArrayView<unsigned int>(n_flagged, 2));
+                          ArrayView<unsigned int>(n_flagged, 3));
+      AssertThrow(n_flagged[2] == 0,
+                  ExcMessage("Mesh refinement: the 2:1 balance would refine " +
+                             std::to_string(n_flagged[2]) +
+                             " specimen cells, whose mesh must not change."));
       if (n_flagged[0] + n_flagged[1] == 0)
         return false;
 
@@ -172,6 +214,35 @@ namespace GrainShear
           return Physics::HistoryTransfer::coarsen(children);
         });
       history_transfer.prepare_for_coarsening_and_refinement(records);
+
+      // Velocities: interpolated where cells persist or refine (which keeps
+      // the momentum of a parallelogram exactly), but by momentum where
+      // cells coarsen (physics/history_transfer.h): the cells' nodal
+      // momenta follow the cells, refined children get none (an empty
+      // record: they take the interpolation).
+      Records momenta(triangulation.n_active_cells());
+      {
+        const auto masses = Physics::cell_lumped_masses(dofs, density_of_cell);
+        for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+          {
+            auto &p = momenta[dofs.active_cells[c]->active_cell_index()];
+            p.resize(8);
+            for (unsigned int a = 0; a < 4; ++a)
+              for (unsigned int d = 0; d < 2; ++d)
+                p[2 * a + d] =
+                  masses[4 * c + a] * v.local_element(dofs.index(c, a, d));
+          }
+      }
+      parallel::distributed::CellDataTransfer<2, 2, Records> momentum_transfer(
+        triangulation,
+        /*transfer_variable_size_data=*/true,
+        [](const Triangulation<2>::cell_iterator &, const std::vector<double> &) {
+          return Records(4);
+        },
+        [](const Triangulation<2>::cell_iterator &, const Records &children) {
+          return Physics::HistoryTransfer::coarsen_momenta(children);
+        });
+      momentum_transfer.prepare_for_coarsening_and_refinement(momenta);
 
       // The couplings' states are keyed independently of the partition
       // (facets, sums): every rank gets every rank's pieces, as a
@@ -250,6 +321,24 @@ namespace GrainShear
       temperature.update_ghost_values();
       temperature_dofs.distribute_hanging(temperature);
 
+      momenta.assign(triangulation.n_active_cells(), {});
+      momentum_transfer.unpack(momenta);
+      {
+        const auto masses = Physics::cell_lumped_masses(dofs, density_of_cell);
+        std::vector<double> cell_momentum(8 * dofs.active_cells.size());
+        for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+          {
+            const auto &p = momenta[dofs.active_cells[c]->active_cell_index()];
+            for (unsigned int a = 0; a < 4; ++a)
+              for (unsigned int d = 0; d < 2; ++d)
+                cell_momentum[8 * c + 2 * a + d] =
+                  p.empty() ? masses[4 * c + a] *
+                                v.local_element(dofs.index(c, a, d)) :
+                              p[2 * a + d];
+          }
+        Physics::velocity_from_cell_momenta(dofs, cell_momentum, mass, v);
+      }
+
       records.assign(triangulation.n_active_cells(), {});
       history_transfer.unpack(records);
       const auto restore_history = [&]() {
@@ -270,13 +359,15 @@ namespace GrainShear
       // The forces of the new mesh at the same instant: no time passes, so
       // the laws answer elastically from their history (Δt = 0), which the
       // evaluation must not overwrite (its ε̇^p, Ẇ^p would read 0).
+      // The last half kick's energy (the kinetic energy's correction term)
+      // stays what the step made it: recomputing it as ½ m |½Δt f/m|² of
+      // the new forces would count the nodes a contact holds against their
+      // force (which the step's own value leaves out) and book that as a
+      // loss of the mesh change.
+      const double half_kick_before = half_kick_energy;
       compute_internal_forces(0.);
       restore_history();
-      half_kick_energy = 0.;
-      for (unsigned int i = 0; i < f.locally_owned_size(); ++i)
-        half_kick_energy += 0.125 * stable_step.dt * stable_step.dt *
-                            f.local_element(i) * f.local_element(i) *
-                            inverse_mass.local_element(i);
+      half_kick_energy = half_kick_before;
 
       // The step of the new mesh (setup_offline_data() took the reference
       // one), in the current configuration.

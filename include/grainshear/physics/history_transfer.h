@@ -38,6 +38,21 @@ namespace GrainShear
       /// records (child order).
       std::vector<double>
       coarsen(const std::vector<std::vector<double>> &children);
+      /**
+       * Nodal momenta on coarsening. @p children holds, per child, the
+       * momenta m_a v_a its lumped mass gives its 4 nodes (8 values:
+       * [node][component], deal.II vertex order); the parent's record is
+       * the same for its 4 vertices, each child node's momentum shared
+       * among them with the parent's bilinear shape functions at that node
+       * (a corner: all to one vertex; an edge midpoint: half to each end;
+       * the centre: a quarter to each). This is the transpose of
+       * interpolation, so the total momentum is kept exactly, and the new
+       * velocities, momentum over the new lumped mass, are mass-weighted
+       * means of the old ones, which never raise the kinetic energy
+       * (interpolating, i.e. keeping the corner velocities, would).
+       */
+      std::vector<double>
+      coarsen_momenta(const std::vector<std::vector<double>> &children);
     } // namespace HistoryTransfer
   }   // namespace Physics
 } // namespace GrainShear

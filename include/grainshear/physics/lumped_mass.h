@@ -23,6 +23,26 @@ namespace GrainShear
                          const std::vector<double> &density_of_cell,
                          VectorType                &mass);
 
+    /// Each owned cell's share of the lumped mass at its 4 nodes (deal.II
+    /// vertex order): ρ JxW of the Gauss-Lobatto point at the node.
+    std::vector<double>
+    cell_lumped_masses(const DofTables           &dofs,
+                       const std::vector<double> &density_of_cell);
+
+    /**
+     * Nodal velocities from nodal momenta given per owned cell
+     * (@p cell_momentum: 8 per cell, [node][component]): Σ_cells p_a,
+     * condensed onto the masters of hanging nodes, over the nodal @p mass
+     * (which must be assembled the same way). Momentum is conserved
+     * exactly; @p velocity comes back with its ghosts and hanging nodes
+     * current.
+     */
+    void
+    velocity_from_cell_momenta(const DofTables           &dofs,
+                               const std::vector<double> &cell_momentum,
+                               const VectorType          &mass,
+                               VectorType                &velocity);
+
     /**
      * Nodal velocities from a velocity per body: the lumped momentum
      * Σ_cells m_a^cell v_body divided by the nodal mass. A node shared by

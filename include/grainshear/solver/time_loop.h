@@ -272,6 +272,10 @@ namespace GrainShear
       /// for its plastic work rate, its initial size in the ceramic.
       double
       target_size(const unsigned int c) const;
+      /// Whether refining owned steel cell @p c would make p4est's 2:1
+      /// balance refine the specimen across a bonded interface.
+      bool
+      refinement_reaches_specimen(const unsigned int c) const;
       /// The vertices of owned cell @p c in the current configuration.
       std::array<Point<2>, 4>
       current_vertices(const unsigned int c) const;
