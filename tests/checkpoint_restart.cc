@@ -5,6 +5,9 @@
 //                field files (PVD index) every 5 ns;
 //   polycrystal: 100 Weibull grains cracking, crack-face contact, contact
 //                anvils with friction (tests/polycrystal_crack_faces.prm);
+//   adaptive:    the plastic run with the anvils adapted every 10 steps
+//                (Solver/Mesh refinement): the checkpoint carries the
+//                refined mesh, and the resumed run rebuilds it;
 // the test
 //  1. runs it uninterrupted (the reference);
 //  2. runs it again with Output/Checkpoint interval = a quarter of the run,
@@ -344,6 +347,19 @@ main()
   check_case("elastic", elastic, "0.005");
   check_case("plastic", plastic, "0.005");
   check_case("polycrystal", polycrystal, "0.0003");
+  check_case("adaptive",
+             plastic +
+               "subsection Solver
+  subsection Mesh refinement
+"
+               "    set Adaptive = true
+    set Interval = 10
+"
+               "    set Maximum levels = 1
+  end
+end
+",
+             "0.005");
 
   // Nothing to resume from; a damaged rank file.
   {

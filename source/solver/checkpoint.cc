@@ -63,7 +63,8 @@ namespace GrainShear
                      const double                     time,
                      const std::vector<StateRecords> &sections,
                      const MPI_Comm                   comm,
-                     const unsigned int               keep)
+                     const unsigned int               keep,
+                     const std::function<void(const std::string &)> &write_more)
     {
       const unsigned int rank    = dealii::Utilities::MPI::this_mpi_process(comm);
       const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
@@ -82,6 +83,8 @@ namespace GrainShear
                       " (" + error.message() + ")";
         }
       agree(problem, comm);
+      if (write_more)
+        write_more(part_dir);
 
       {
         const std::string file = rank_file(part_dir, rank);

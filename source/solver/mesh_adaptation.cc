@@ -247,43 +247,24 @@ namespace GrainShear
       // The couplings' states are keyed independently of the partition
       // (facets, sums): every rank gets every rank's pieces, as a
       // checkpoint read back on the same ranks would.
-      std::vector<std::pair<std::string, std::string>> couplings;
-      {
-        Physics::StateRecords state;
-        state.name = "grain boundaries";
-        if (with_cohesive)
-          cohesive.save_state(state);
-        couplings.emplace_back(state.name, to_bytes(state));
-        state      = Physics::StateRecords();
-        state.name = "ties";
-        if (with_ties)
-          ties.save_state(state);
-        couplings.emplace_back(state.name, to_bytes(state));
-        state      = Physics::StateRecords();
-        state.name = "contact";
-        if (with_contact)
-          contact.save_state(state);
-        couplings.emplace_back(state.name, to_bytes(state));
-        state      = Physics::StateRecords();
-        state.name = "crack faces";
-        if (with_crack)
-          crack.save_state(state);
-        couplings.emplace_back(state.name, to_bytes(state));
-      }
+      const auto couplings = coupling_states();
       std::vector<Physics::StateRecords> restored;
       const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
       const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
-      for (const auto &[name, bytes] : couplings)
+      for (const auto &coupling : couplings)
         {
-          const auto                         all = Utilities::MPI::all_gather(comm, bytes);
+          Physics::StateRecords state;
+          state.name = coupling.name;
+          coupling.save(state);
+          const auto all = Utilities::MPI::all_gather(comm, to_bytes(state));
           std::vector<Physics::StateRecords> pieces(all.size());
           for (unsigned int r = 0; r < all.size(); ++r)
             {
               std::istringstream in(all[r], std::ios::binary);
-              pieces[r].read(in, name + " (mesh change)");
+              pieces[r].read(in, coupling.name + " (mesh change)");
             }
           restored.push_back(
-            Physics::StateRecords::merge(pieces, rank, n_ranks, name));
+            Physics::StateRecords::merge(pieces, rank, n_ranks, coupling.name));
         }
 
       // 3. Refine, coarsen and repartition, a plastic steel cell weighing
@@ -347,14 +328,8 @@ namespace GrainShear
             c, records[dofs.active_cells[c]->active_cell_index()]);
       };
       restore_history();
-      if (with_cohesive)
-        cohesive.load_state(restored[0]);
-      if (with_ties)
-        ties.load_state(restored[1]);
-      if (with_contact)
-        contact.load_state(restored[2]);
-      if (with_crack)
-        crack.load_state(restored[3]);
+      for (unsigned int i = 0; i < couplings.size(); ++i)
+        couplings[i].load(restored[i]);
 
       // The forces of the new mesh at the same instant: no time passes, so
       // the laws answer elastically from their history (Δt = 0), which the

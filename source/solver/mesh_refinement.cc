@@ -52,7 +52,8 @@ namespace GrainShear
         plastic_cell_weight,
         "Cost of a steel cell that flows (its points run the return "
         "mapping) relative to an elastic cell, for the load balance after "
-        "an adaptation (contrib/benchmark_point_laws measures it).",
+        "an adaptation. The default 4 is the step's cost per cell measured "
+        "with the point laws (doc/adaptivity.md, \"Load balance\").",
         Patterns::Double(1.));
       prm.leave_subsection();
       prm.leave_subsection();

@@ -1312,6 +1312,41 @@ namespace GrainShear
                                                     "fields"};
     } // namespace
 
+    std::vector<TimeLoop::CouplingState>
+    TimeLoop::coupling_states()
+    {
+      std::vector<CouplingState> list;
+      if (with_ties)
+        list.push_back({section_name[ties_section],
+                        [this](Physics::StateRecords &r) { ties.save_state(r); },
+                        [this](const Physics::StateRecords &r) {
+                          ties.load_state(r);
+                        }});
+      if (with_cohesive)
+        list.push_back({section_name[cohesive_section],
+                        [this](Physics::StateRecords &r) {
+                          cohesive.save_state(r);
+                        },
+                        [this](const Physics::StateRecords &r) {
+                          cohesive.load_state(r);
+                        }});
+      if (with_contact)
+        list.push_back({section_name[contact_section],
+                        [this](Physics::StateRecords &r) {
+                          contact.save_state(r);
+                        },
+                        [this](const Physics::StateRecords &r) {
+                          contact.load_state(r);
+                        }});
+      if (with_crack)
+        list.push_back({section_name[crack_section],
+                        [this](Physics::StateRecords &r) { crack.save_state(r); },
+                        [this](const Physics::StateRecords &r) {
+                          crack.load_state(r);
+                        }});
+      return list;
+    }
+
     void
     TimeLoop::write_checkpoint(const std::uint64_t history_offset)
     {
@@ -1373,19 +1408,28 @@ namespace GrainShear
           }
       }
       bulk.save_state(dofs, sections[bulk_section]);
-      if (with_cohesive)
-        cohesive.save_state(sections[cohesive_section]);
-      if (with_ties)
-        ties.save_state(sections[ties_section]);
-      if (with_contact)
-        contact.save_state(sections[contact_section]);
-      if (with_crack)
-        crack.save_state(sections[crack_section]);
+      for (const auto &coupling : coupling_states())
+        coupling.save(*std::find_if(sections.begin(),
+                                    sections.end(),
+                                    [&](const Physics::StateRecords &r) {
+                                      return r.name == coupling.name;
+                                    }));
       if (field_writer)
         field_writer->save_state(sections[fields_section]);
 
-      Solver::write_checkpoint(
-        run_parameters.output.directory, step, current_time, sections, comm);
+      // An adapted mesh: its refinement (p4est's forest) beside the state,
+      // for resume() to rebuild the same cells.
+      const bool adapted = triangulation.n_global_levels() > 1;
+      Solver::write_checkpoint(run_parameters.output.directory,
+                               step,
+                               current_time,
+                               sections,
+                               comm,
+                               2,
+                               [&](const std::string &directory) {
+                                 if (adapted)
+                                   triangulation.save(directory + "/mesh");
+                               });
       pcout << "Checkpoint at t = " << std::setprecision(4)
             << 1e6 * current_time << " us (step " << step << ") in "
             << run_parameters.output.directory << "/checkpoint-"
@@ -1397,6 +1441,15 @@ namespace GrainShear
     {
       TimerOutput::Scope scope(timer, "Setup - resume from a checkpoint");
       auto sections = Solver::read_checkpoint(checkpoint, comm);
+      // A checkpoint of an adapted mesh carries its refinement: refine the
+      // initial mesh the same way (straight edges, as adapt_mesh() does),
+      // then build the tables of that mesh; the state below is read by cell.
+      if (std::filesystem::exists(checkpoint + "/mesh"))
+        {
+          triangulation.set_all_manifold_ids(numbers::flat_manifold_id);
+          triangulation.load(checkpoint + "/mesh");
+          setup_offline_data();
+        }
       for (const char *name : section_name)
         if (sections.find(name) == sections.end())
           throw Physics::CheckpointError("The checkpoint " + checkpoint +
@@ -1464,14 +1517,8 @@ namespace GrainShear
         temperature.update_ghost_values();
       }
       bulk.load_state(dofs, sections[section_name[bulk_section]]);
-      if (with_ties)
-        ties.load_state(sections[section_name[ties_section]]);
-      if (with_cohesive)
-        cohesive.load_state(sections[section_name[cohesive_section]]);
-      if (with_contact)
-        contact.load_state(sections[section_name[contact_section]]);
-      if (with_crack)
-        crack.load_state(sections[section_name[crack_section]]);
+      for (const auto &coupling : coupling_states())
+        coupling.load(sections[coupling.name]);
       resumed_field_state =
         std::make_unique<Physics::StateRecords>(sections[section_name[fields_section]]);
       resumed = true;

@@ -5,6 +5,7 @@
 
 #include <grainshear/physics/state_records.h>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -21,7 +22,9 @@ namespace GrainShear
      * checkpoint.txt (step, time, number of ranks), written last. The
      * directory is written as checkpoint-STEP.part/ and renamed when every
      * rank has closed its file, so a run killed while writing leaves the
-     * previous checkpoint intact; the newest @p keep are kept.
+     * previous checkpoint intact; the newest @p keep are kept. If given,
+     * @p write_more(directory) is called on every rank (collective) to add
+     * files of its own (the refined mesh of an adapted run).
      */
     void
     write_checkpoint(const std::string                        &output_directory,
@@ -29,7 +32,9 @@ namespace GrainShear
                      const double                              time,
                      const std::vector<Physics::StateRecords> &sections,
                      const MPI_Comm                            comm,
-                     const unsigned int                        keep = 2);
+                     const unsigned int                        keep = 2,
+                     const std::function<void(const std::string &)>
+                       &write_more = {});
 
     /// The newest complete checkpoint directory in @p output_directory
     /// (empty if there is none).

@@ -35,8 +35,8 @@ namespace GrainShear
       double reference_work_rate = 0.1; ///< Ẇ_ref (GPa/µs = 1e15 W/m^3)
       double size_tolerance      = 1.5; ///< tol
       /// Load-balancing weight of a steel cell that flows, relative to an
-      /// elastic cell (1).
-      double plastic_cell_weight = 2.;
+      /// elastic cell (1): doc/adaptivity.md, "Load balance".
+      double plastic_cell_weight = 4.;
 
       void
       declare(dealii::ParameterHandler &prm);

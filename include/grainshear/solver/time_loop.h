@@ -284,6 +284,19 @@ namespace GrainShear
       double
       mechanical_energy() const;
 
+      /// A coupling that keeps a state of its own (grain boundaries, ties,
+      /// contact, crack faces): its checkpoint section, save and load.
+      struct CouplingState
+      {
+        std::string                                       name;
+        std::function<void(Physics::StateRecords &)>       save;
+        std::function<void(const Physics::StateRecords &)> load;
+      };
+      /// The couplings of this run that keep a state, in the order their
+      /// states must be loaded (checkpoints and mesh changes).
+      std::vector<CouplingState>
+      coupling_states();
+
       /// Couplings beyond the cell neighbourhood (grain boundaries, contact
       /// interfaces): their partner DoFs become extra ghosts, then their
       /// tables are built. Before any vector is initialized.
