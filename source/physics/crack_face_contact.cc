@@ -2,6 +2,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <grainshear/physics/crack_face_contact.h>
+#include <grainshear/physics/grain_boundary_ties.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +18,8 @@ namespace GrainShear
     namespace
     {
       /// Doubles per gathered facet: id, 2 grains, normal (2), per side and
-      /// node the x and y DoF and the reference position (8 x 2).
+      /// node (in the order of the facet's ends, so node e of a side is on
+      /// point e) the x and y DoF and the reference position (8 x 2).
       constexpr unsigned int record_size = 21;
 
       double
@@ -32,11 +34,13 @@ namespace GrainShear
     void
     CrackFaceContact::collect(const CohesiveForce &cohesive,
                               const double         L,
-                              const MPI_Comm       communicator)
+                              const MPI_Comm       communicator,
+                              GrainBoundaryTies   *tied_groups)
     {
       AssertThrow(L >= 0., ExcMessage("CrackFaceContact: period < 0."));
       comm   = communicator;
       period = L;
+      ties   = tied_groups;
 
       // 1. This rank's facets (those it computes), then everyone's.
       std::vector<double> mine;
@@ -50,16 +54,18 @@ namespace GrainShear
                        rec.normal[0],
                        rec.normal[1]});
           for (unsigned int s = 0; s < 2; ++s)
-            for (unsigned int a = 0; a < 2; ++a)
+            for (unsigned int e = 0; e < 2; ++e)
               {
-                // The facet end this node sits on (both sides refined alike).
-                int end = -1;
-                for (unsigned int e = 0; e < 2; ++e)
+                // The node of this side on facet end e (both sides refined
+                // alike), so that node e of a side is on point e.
+                int node = -1;
+                for (unsigned int a = 0; a < 2; ++a)
                   if (std::abs(rec.shape[e][s][a] - 1.) < 1e-12)
-                    end = e;
-                if (end < 0)
+                    node = a;
+                if (node < 0 || std::abs(rec.shape[e][s][1 - node]) > 1e-12)
                   off_node = std::min(off_node, rec.facet_id);
-                const Point<2> &X = rec.point[std::max(end, 0)];
+                const unsigned int a = node < 0 ? e : node;
+                const Point<2>    &X = rec.point[e];
                 mine.insert(mine.end(),
                             {double(rec.dofs[s][a][0]),
                              double(rec.dofs[s][a][1]),
@@ -93,13 +99,15 @@ namespace GrainShear
       node_reference.clear();
       facet_id.clear();
       facet_faces.clear();
+      point_node.clear();
       for (const double *r : all)
         {
           facet_id.push_back(static_cast<std::uint64_t>(r[0]));
           Tensor<1, 2> normal;
           normal[0] = r[3];
           normal[1] = r[4];
-          std::array<Face, 2> faces;
+          std::array<Face, 2>                     faces;
+          std::array<std::array<unsigned int, 2>, 2> points;
           for (unsigned int s = 0; s < 2; ++s)
             {
               unsigned int node[2];
@@ -122,6 +130,7 @@ namespace GrainShear
                         static_cast<types::global_dof_index>(q[1]));
                       node_reference.push_back(X[a]);
                     }
+                  points[a][s] = node[a]; // node a is on point a
                 }
               Tensor<1, 2> d = X[1] - X[0];
               d[0]           = minimum_image(d[0], period);
@@ -133,6 +142,7 @@ namespace GrainShear
               faces[s].grain   = static_cast<unsigned int>(r[1 + s]);
             }
           facet_faces.push_back(faces);
+          point_node.push_back(points);
         }
       // Each node's neighbours along its grain's boundary (any facet).
       next_node.assign(node_dof_x.size(), ContactSurface::no_node);
@@ -237,10 +247,82 @@ namespace GrainShear
       velocity.assign(n, Tensor<1, 2>());
       std::fill(failed_facet.begin(), failed_facet.end(), false);
       n_failed = 0;
+      // Extrinsic: every point tied at the start (GrainBoundaryTies::
+      // reinit()); otherwise no groups.
+      point_tied.assign(2 * facet_id.size(), ties != nullptr ? 1 : 0);
+      surface_node.assign(n, 0);
+      group_root.clear();
+      update_groups();
+      node_position.assign(n, Tensor<1, 2>());
+      node_velocity.assign(n, Tensor<1, 2>());
       surfaces.clear();
       active                 = false;
       kernel_result          = ContactResult();
       account = ContactAccount();
+    }
+
+    bool
+    CrackFaceContact::update_groups()
+    {
+      // Union-find over the tied points, each group rooted at its smallest
+      // node.
+      const unsigned int        n = node_dof_x.size();
+      std::vector<unsigned int> parent(n);
+      for (unsigned int k = 0; k < n; ++k)
+        parent[k] = k;
+      const auto root = [&parent](unsigned int k) {
+        while (parent[k] != k)
+          k = parent[k] = parent[parent[k]];
+        return k;
+      };
+      for (unsigned int j = 0; j < point_node.size(); ++j)
+        for (unsigned int e = 0; e < 2; ++e)
+          if (point_tied[2 * j + e])
+            {
+              const unsigned int a = root(point_node[j][e][0]);
+              const unsigned int b = root(point_node[j][e][1]);
+              if (a != b)
+                parent[std::max(a, b)] = std::min(a, b);
+            }
+      std::vector<unsigned int> new_root(n);
+      for (unsigned int k = 0; k < n; ++k)
+        new_root[k] = root(k);
+
+      // A change matters to the kernel where a group with a surface node
+      // (before or after) gained or lost a member.
+      bool changed = group_root.size() != n;
+      if (!changed)
+        {
+          std::vector<unsigned char> old_used(n, 0), new_used(n, 0);
+          for (unsigned int k = 0; k < n; ++k)
+            if (surface_node[k])
+              old_used[group_root[k]] = new_used[new_root[k]] = 1;
+          for (unsigned int k = 0; k < n && !changed; ++k)
+            changed = new_root[k] != group_root[k] &&
+                      (old_used[group_root[k]] || new_used[new_root[k]]);
+        }
+      group_root.swap(new_root);
+
+      // Members per root (ascending), and the groups' masses.
+      member_start.assign(n + 1, 0);
+      for (unsigned int k = 0; k < n; ++k)
+        ++member_start[group_root[k] + 1];
+      for (unsigned int k = 0; k < n; ++k)
+        member_start[k + 1] += member_start[k];
+      member_list.resize(n);
+      std::vector<unsigned int> fill(member_start.begin(), member_start.end() - 1);
+      for (unsigned int k = 0; k < n; ++k)
+        member_list[fill[group_root[k]]++] = k;
+      kernel_mass = node_mass;
+      for (unsigned int r = 0; r < n; ++r)
+        if (member_start[r + 1] - member_start[r] > 1)
+          {
+            double mass = 0.;
+            for (unsigned int i = member_start[r]; i < member_start[r + 1]; ++i)
+              mass += node_mass[member_list[i]];
+            kernel_mass[r] = mass;
+          }
+      return changed;
     }
 
     void
@@ -335,16 +417,37 @@ namespace GrainShear
           for (const unsigned int j : surfaces_of_grain[b])
             pairs.push_back({i, j});
 
+      // A tied group is one kernel node, its root (see "Tied groups"). The
+      // nodes of one grain are never in one group (they are at different
+      // points), so no surface lists a kernel node twice.
+      std::fill(surface_node.begin(), surface_node.end(), 0);
+      for (ContactSurface &s : surfaces)
+        {
+          for (unsigned int &k : s.nodes)
+            {
+              surface_node[k] = 1;
+              k               = group_root[k];
+            }
+          for (unsigned int *k : {&s.before, &s.after})
+            if (*k != ContactSurface::no_node)
+              {
+                surface_node[*k] = 1;
+                *k               = group_root[*k];
+              }
+        }
+
       active        = !pairs.empty();
       kernel_result = ContactResult();
       if (active)
         kernel.reinit(prm, surfaces, pairs, period, kernel_result);
 
-      // Who sends which nodes per step: the owned ones, by every rank.
+      // Who sends which nodes per step: the owned members of the kernel
+      // nodes' groups, by every rank.
       std::vector<unsigned int> mine;
-      for (const unsigned int k : kernel_result.node_ids)
-        if (owned[k])
-          mine.push_back(k);
+      for (const unsigned int r : kernel_result.node_ids)
+        for (unsigned int i = member_start[r]; i < member_start[r + 1]; ++i)
+          if (owned[member_list[i]])
+            mine.push_back(member_list[i]);
       const auto lists = Utilities::MPI::all_gather(comm, mine);
       gather_nodes.clear();
       gather_counts.clear();
@@ -398,9 +501,34 @@ namespace GrainShear
                               const double                      dt,
                               const std::vector<std::uint64_t> &newly_failed)
     {
-      // Facets failed since the last step, from every rank.
-      if (Utilities::MPI::sum(static_cast<unsigned int>(newly_failed.size()),
-                              comm) > 0)
+      // Tie changes and facets failed since the last step, from every
+      // rank (one reduction when there are none).
+      tie_codes.clear();
+      if (ties != nullptr)
+        ties->append_tie_changes(tie_codes);
+      unsigned int counts[2] = {static_cast<unsigned int>(newly_failed.size()),
+                                static_cast<unsigned int>(tie_codes.size())};
+      Utilities::MPI::sum(ArrayView<const unsigned int>(counts, 2),
+                          comm,
+                          ArrayView<unsigned int>(counts, 2));
+      bool regroup = false;
+      if (counts[1] > 0)
+        {
+          for (const auto &list : Utilities::MPI::all_gather(comm, tie_codes))
+            for (const std::uint64_t code : list)
+              {
+                const std::uint64_t id = code / 4;
+                const auto          it =
+                  std::lower_bound(facet_id.begin(), facet_id.end(), id);
+                AssertThrow(it != facet_id.end() && *it == id,
+                            ExcMessage("CrackFaceContact: unknown facet id " +
+                                       std::to_string(id) + "."));
+                point_tied[2 * (it - facet_id.begin()) + (code / 2) % 2] =
+                  code % 2;
+              }
+          regroup = update_groups();
+        }
+      if (counts[0] > 0)
         {
           const auto   all   = Utilities::MPI::all_gather(comm, newly_failed);
           bool         grown = false;
@@ -420,23 +548,25 @@ namespace GrainShear
                     grown = true;
                   }
               }
-          if (grown)
-            rebuild();
+          regroup = regroup || grown;
         }
+      if (regroup)
+        rebuild();
       if (!active)
         return 0.;
 
       gather(u, v);
       kernel.correct({make_array_view(position),
                       make_array_view(velocity),
-                      make_array_view(node_mass),
+                      make_array_view(kernel_mass),
                       dt},
                      kernel_result);
       if (!kernel_result.converged)
         ++account.unconverged_steps;
 
-      // The same increments on every rank, on its owned and ghost entries;
-      // the energy terms as ContactInterfaces::correct().
+      // The same increments on every rank, on its owned and ghost entries
+      // of every member of a kernel node's group; the energy terms as
+      // ContactInterfaces::correct(), with the group's mass and velocity.
       const auto &ids = kernel_result.node_ids;
       for (unsigned int l = 0; l < ids.size(); ++l)
         {
@@ -444,20 +574,24 @@ namespace GrainShear
           const Tensor<1, 2> &ds = kernel_result.position_increment[l];
           if (dv.norm_square() == 0. && ds.norm_square() == 0.)
             continue;
-          const unsigned int k = ids[l];
-          const double       m = node_mass[k];
-          account.work += m * ((velocity[k] + dv) * dv);
+          const unsigned int r = ids[l];
+          const double       m = kernel_mass[r];
+          account.work += m * ((velocity[r] + dv) * dv);
           account.loss += 0.5 * m * dv.norm_square();
-          for (unsigned int c = 0; c < 2; ++c)
+          for (unsigned int j = member_start[r]; j < member_start[r + 1]; ++j)
             {
-              const int i = c == 0 ? local_x[k] : local_y[k];
-              if (i < 0)
-                continue;
-              if (owned[k])
-                account.owned_loss +=
-                  f.local_element(i) * (0.5 * dt * dv[c] + ds[c]);
-              v.local_element(i) += dv[c];
-              u.local_element(i) += dt * dv[c] + ds[c];
+              const unsigned int k = member_list[j];
+              for (unsigned int c = 0; c < 2; ++c)
+                {
+                  const int i = c == 0 ? local_x[k] : local_y[k];
+                  if (i < 0)
+                    continue;
+                  if (owned[k])
+                    account.owned_loss +=
+                      f.local_element(i) * (0.5 * dt * dv[c] + ds[c]);
+                  v.local_element(i) += dv[c];
+                  u.local_element(i) += dt * dv[c] + ds[c];
+                }
             }
         }
       return kernel_result.max_penetration;
@@ -466,11 +600,15 @@ namespace GrainShear
     void
     CrackFaceContact::gather(const VectorType &u, const VectorType &v)
     {
-      // The owned surface nodes' x and v, from every rank to every rank.
+      // The owned members' x and v, from every rank to every rank (in the
+      // order of rebuild()'s lists).
       unsigned int p = 0;
-      for (const unsigned int k : kernel_result.node_ids)
-        if (owned[k])
+      for (const unsigned int r : kernel_result.node_ids)
+        for (unsigned int j = member_start[r]; j < member_start[r + 1]; ++j)
           {
+            const unsigned int k = member_list[j];
+            if (!owned[k])
+              continue;
             send_buffer[p++] = node_reference[k][0] + u.local_element(local_x[k]);
             send_buffer[p++] = node_reference[k][1] + u.local_element(local_y[k]);
             send_buffer[p++] = v.local_element(local_x[k]);
@@ -488,10 +626,32 @@ namespace GrainShear
       for (unsigned int i = 0; i < gather_nodes.size(); ++i)
         {
           const unsigned int k = gather_nodes[i];
-          position[k][0]       = receive_buffer[4 * i];
-          position[k][1]       = receive_buffer[4 * i + 1];
-          velocity[k][0]       = receive_buffer[4 * i + 2];
-          velocity[k][1]       = receive_buffer[4 * i + 3];
+          node_position[k][0]  = receive_buffer[4 * i];
+          node_position[k][1]  = receive_buffer[4 * i + 1];
+          node_velocity[k][0]  = receive_buffer[4 * i + 2];
+          node_velocity[k][1]  = receive_buffer[4 * i + 3];
+        }
+      // Kernel nodes: a group's centre of mass (members to the nearest
+      // periodic image of the root), an untied node as it is.
+      for (const unsigned int r : kernel_result.node_ids)
+        {
+          if (member_start[r + 1] - member_start[r] == 1)
+            {
+              position[r] = node_position[r];
+              velocity[r] = node_velocity[r];
+              continue;
+            }
+          Tensor<1, 2> dx, mv;
+          for (unsigned int j = member_start[r]; j < member_start[r + 1]; ++j)
+            {
+              const unsigned int k = member_list[j];
+              Tensor<1, 2>       d = node_position[k] - node_position[r];
+              d[0]                 = minimum_image(d[0], period);
+              dx += node_mass[k] * d;
+              mv += node_mass[k] * node_velocity[k];
+            }
+          position[r] = node_position[r] + dx / kernel_mass[r];
+          velocity[r] = mv / kernel_mass[r];
         }
     }
 
@@ -505,7 +665,7 @@ namespace GrainShear
       gather(u, v);
       kernel.project_velocities({make_array_view(position),
                                  make_array_view(velocity),
-                                 make_array_view(node_mass),
+                                 make_array_view(kernel_mass),
                                  dt},
                                 kernel_result);
       // As ContactInterfaces::project_velocities(): work m Δv · v', loss
@@ -518,16 +678,20 @@ namespace GrainShear
           const Tensor<1, 2> &dv = kernel_result.velocity_increment[l];
           if (dv.norm_square() == 0.)
             continue;
-          const unsigned int k = ids[l];
-          const double       m = node_mass[k];
-          account.work += m * ((velocity[k] + dv) * dv);
+          const unsigned int r = ids[l];
+          const double       m = kernel_mass[r];
+          account.work += m * ((velocity[r] + dv) * dv);
           account.loss += 0.5 * m * dv.norm_square();
           account.last_projection_loss += 0.5 * m * dv.norm_square();
-          for (unsigned int c = 0; c < 2; ++c)
+          for (unsigned int j = member_start[r]; j < member_start[r + 1]; ++j)
             {
-              const int i = c == 0 ? local_x[k] : local_y[k];
-              if (i >= 0)
-                v.local_element(i) += dv[c];
+              const unsigned int k = member_list[j];
+              for (unsigned int c = 0; c < 2; ++c)
+                {
+                  const int i = c == 0 ? local_x[k] : local_y[k];
+                  if (i >= 0)
+                    v.local_element(i) += dv[c];
+                }
             }
         }
     }

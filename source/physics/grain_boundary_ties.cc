@@ -343,6 +343,7 @@ namespace GrainShear
 
       state_old.assign(points.size(), CohesiveExtrinsic::State());
       state_new = state_old;
+      reported_tied.assign(points.size(), 1);
       label.assign(members.size(), 0);
       unsigned int largest = 1;
       for (unsigned int c = 0; c + 1 < cluster_offsets.size(); ++c)
@@ -484,6 +485,8 @@ namespace GrainShear
           state_new[q] = state_old[q];
         }
       retie_dissipation = records.get_sum("retie dissipation");
+      // The crack-face contact rebuilds its groups from all-tied.
+      reported_tied.assign(points.size(), 1);
     }
 
     void
@@ -671,6 +674,23 @@ namespace GrainShear
             reported[q] = 1;
             ids.push_back(facets[points[q].facet].facet_id);
           }
+    }
+
+    void
+    GrainBoundaryTies::append_tie_changes(std::vector<std::uint64_t> &codes)
+    {
+      reported_tied.resize(state_old.size(), 1);
+      for (unsigned int q = 0; q < state_old.size(); ++q)
+        {
+          const unsigned char tied =
+            state_old[q].mode == CohesiveExtrinsic::Mode::tied ? 1 : 0;
+          if (tied != reported_tied[q])
+            {
+              reported_tied[q] = tied;
+              codes.push_back(4 * facets[points[q].facet].facet_id +
+                              2 * points[q].e + tied);
+            }
+        }
     }
 
     GrainBoundaryTies::Statistics

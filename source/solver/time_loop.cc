@@ -497,7 +497,7 @@ namespace GrainShear
       // points carry nothing (doc/cohesive.md, "Crack faces").
       with_crack = with_cohesive && run_parameters.cohesive.crack_face_contact;
       if (with_crack)
-        crack.collect(cohesive, 1e-6 * stack.width_um, comm);
+        crack.collect(cohesive, 1e-6 * stack.width_um, comm, with_ties ? &ties : nullptr);
       cohesive.set_failed_points_free(with_crack);
       ties.set_failed_points_free(with_crack);
     }

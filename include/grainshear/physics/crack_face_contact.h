@@ -18,6 +18,8 @@ namespace GrainShear
 {
   namespace Physics
   {
+    class GrainBoundaryTies;
+
     /**
      * Contact of the faces of failed grain boundaries (the paper's
      * "impenetrability condition ... when there are large displacements",
@@ -54,6 +56,23 @@ namespace GrainShear
      * entries it holds, owned and ghost alike, so ghosts stay consistent as
      * in ContactInterfaces. No extra ghost DoFs are needed.
      *
+     * <h3>Tied groups (extrinsic grain boundaries)</h3>
+     * With GrainBoundaryTies, coincident nodes joined by tied points move
+     * as one node (their velocities are averaged after the prediction and
+     * after the correction). The kernel sees each such group as one node,
+     * as ContactInterfaces does its merged nodes: mass Σ m_j, position and
+     * velocity the centre of mass, its Δv (and Δs) added to every member,
+     * also to members on no crack face. That is momentum exact, leaves the
+     * members' relative motion untouched (the ties' averaging then has
+     * nothing of the contact's to average away), and the energy terms
+     * below, taken with the group's mass and velocity, are the kinetic
+     * energy change Σ m_j (v_j · Δv + ½ |Δv|²) exactly. The groups follow
+     * the ties' committed histories (GrainBoundaryTies::append_tie_changes(),
+     * exchanged with the failures in correct()); the projection of a step
+     * uses the groups of its correction. A group member shared by two
+     * surfaces is never a slave of either (the kernel's rule for a node of
+     * both surfaces): the tie holds it.
+     *
      * <h3>Energy</h3>
      * As ContactInterfaces: work() = W = Σ m Δv · (v + Δv) over the
      * corrections and the end-of-step projections (project_velocities()),
@@ -67,9 +86,15 @@ namespace GrainShear
        * Setup, collective, after @p cohesive.collect(): gather every facet
        * (all ranks' records). Throws if a facet end is not a node of both
        * sides (sides refined differently). @p period L (m) of x, 0 if none.
+       * @p ties: the extrinsic boundaries' ties, whose tied groups the
+       * kernel sees as one node each (see "Tied groups"; must outlive this
+       * object), or null.
        */
       void
-      collect(const CohesiveForce &cohesive, const double period, const MPI_Comm comm);
+      collect(const CohesiveForce &cohesive,
+              const double         period,
+              const MPI_Comm       comm,
+              GrainBoundaryTies   *ties = nullptr);
 
       /**
        * After the lumped @p mass is assembled with its ghosts updated (and
@@ -182,9 +207,16 @@ namespace GrainShear
         unsigned int grain;
       };
 
-      /// Rebuild chains, pairs, kernel and owner lists from failed_facet.
+      /// Rebuild chains, pairs, kernel and owner lists from failed_facet
+      /// and the tied groups.
       void
       rebuild();
+
+      /// Tied groups from point_tied (union-find): group_root, members,
+      /// masses. Returns whether a group with a node of the current
+      /// surfaces changed (the kernel must be rebuilt).
+      bool
+      update_groups();
 
       /// Current x = X + u and v of the surface nodes into position,
       /// velocity, from their owners (MPI_Allgatherv).
@@ -232,6 +264,24 @@ namespace GrainShear
 
       /// Scratch of the failure exchange.
       std::vector<std::uint64_t> new_ids;
+
+      /// Tied groups ("Tied groups" above).
+      GrainBoundaryTies *ties = nullptr;
+      /// Per facet, per point e and side s: its node (node table).
+      std::vector<std::array<std::array<unsigned int, 2>, 2>> point_node;
+      /// Per point (2 × facet index + e): tied (as last reported).
+      std::vector<unsigned char> point_tied;
+      /// Per node: the smallest node of its group (itself if untied);
+      /// per group root: its members [member_start[r], member_start[r + 1])
+      /// of member_list, and its mass (kernel_mass; node_mass untied).
+      std::vector<unsigned int> group_root, member_start, member_list;
+      std::vector<double>       kernel_mass;
+      /// Per node: whether the current surfaces (before the merging) use it.
+      std::vector<unsigned char> surface_node;
+      /// x and v of the nodes as gathered (before the merging).
+      std::vector<Tensor<1, 2>> node_position, node_velocity;
+      /// Scratch of the tie exchange.
+      std::vector<std::uint64_t> tie_codes;
 
       ContactAccount account;
     };

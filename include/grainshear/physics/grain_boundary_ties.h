@@ -168,6 +168,18 @@ namespace GrainShear
       void
       append_new_failures(std::vector<std::uint64_t> &ids);
 
+      /**
+       * The points homed here whose tied state (committed history:
+       * mode tied or not) changed since the last call, as codes
+       * 4 facet_id + 2 e + tied (e the point's end, tied 1 if it is tied
+       * now). After reinit() and after load_state() every point counts as
+       * reported tied, so the first call lists every point that is not.
+       * CrackFaceContact follows the tied groups with it (a tied group is
+       * one node for the contact kernel).
+       */
+      void
+      append_tie_changes(std::vector<std::uint64_t> &codes);
+
       /// Global figures for the start-up report (collective).
       struct Statistics
       {
@@ -241,6 +253,8 @@ namespace GrainShear
       double retie_dissipation = 0;
       bool                       failed_points_free = false;
       std::vector<unsigned char> reported; ///< per point: failure reported
+      /// Per point: the tied state last given by append_tie_changes().
+      std::vector<unsigned char> reported_tied;
       unsigned int n_global_clusters = 0, n_global_points = 0,
                    global_max_cluster = 0;
 
