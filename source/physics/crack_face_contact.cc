@@ -718,7 +718,13 @@ namespace GrainShear
       s << "crack-face penetration " << kernel_result.max_penetration
         << " m, face of grain " << surface_grain[i]
         << ", node at reference x = " << 1e6 * node_reference[k][0]
-        << " um, y = " << 1e6 * node_reference[k][1] << " um, after "
+        << " um, y = " << 1e6 * node_reference[k][1] << " um"
+        << (member_start[k + 1] - member_start[k] > 1
+              ? " (a tied group of " +
+                  std::to_string(member_start[k + 1] - member_start[k]) +
+                  " nodes)"
+              : "")
+        << ", after "
         << kernel_result.n_sweeps << " sweep(s)"
         << (kernel_result.converged ? "" : ", not converged");
       return s.str();
