@@ -12,6 +12,7 @@
 #include <grainshear/solver/time_loop.h>
 
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace GrainShear
@@ -100,20 +101,76 @@ namespace GrainShear
       return Utilities::MPI::sum(local, comm);
     }
 
+    double
+    TimeLoop::coarsening_strain_error(
+      const unsigned int               c,
+      const std::vector<unsigned int> &owned_index) const
+    {
+      // The family of cell c: the parent's corners are the children's
+      // corners of the same number; the other 5 nodes are what coarsening
+      // removes, and their displacements must lie on the parent's bilinear
+      // interpolant for the coarse cell to have the children's strain.
+      const auto parent = dofs.active_cells[c]->parent();
+      std::array<unsigned int, 4> child_cell;
+      for (unsigned int i = 0; i < 4; ++i)
+        {
+          const auto child = parent->child(i);
+          if (!child->is_active() || !child->is_locally_owned())
+            return std::numeric_limits<double>::infinity();
+          child_cell[i] = owned_index[child->active_cell_index()];
+        }
+      const auto value = [&](const unsigned int k,
+                             const unsigned int a,
+                             const unsigned int d) {
+        return u.local_element(dofs.index(k, a, d));
+      };
+      double largest = 0;
+      for (unsigned int i = 0; i < 4; ++i)
+        for (unsigned int a = 0; a < 4; ++a)
+          {
+            const double xi  = 0.5 * ((i % 2) + (a % 2));
+            const double eta = 0.5 * ((i / 2) + (a / 2));
+            for (unsigned int d = 0; d < 2; ++d)
+              {
+                double interpolant = 0;
+                for (unsigned int b = 0; b < 4; ++b)
+                  interpolant += ((b % 2) ? xi : 1. - xi) *
+                                 ((b / 2) ? eta : 1. - eta) *
+                                 value(child_cell[b], b, d);
+                largest = std::max(largest,
+                                   std::abs(value(child_cell[i], a, d) -
+                                            interpolant));
+              }
+          }
+      std::array<Point<2>, 4> x;
+      for (unsigned int b = 0; b < 4; ++b)
+        x[b] = parent->vertex(b);
+      return largest / quad_size(x);
+    }
+
     bool
     TimeLoop::adapt_mesh()
     {
       const auto &prm = run_parameters.mesh_refinement;
       u.update_ghost_values();
       dofs.distribute_hanging(u);
+      std::vector<unsigned int> owned_index(triangulation.n_active_cells(),
+                                            numbers::invalid_unsigned_int);
+      for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
+        owned_index[dofs.active_cells[c]->active_cell_index()] = c;
       return adapt_mesh([&](const unsigned int c) {
         const auto &cell = dofs.active_cells[c];
         if (cell->material_id() == Geometry::Body::specimen)
           return RefinementDecision::keep;
-        return refinement_decision(prm,
-                                   quad_size(current_vertices(c)),
-                                   target_size(c),
-                                   cell->level());
+        const auto decision = refinement_decision(prm,
+                                                  quad_size(current_vertices(c)),
+                                                  target_size(c),
+                                                  cell->level());
+        if (decision == RefinementDecision::coarsen &&
+            coarsening_strain_error(c, owned_index) >
+              prm.coarsening_strain_tolerance)
+          return RefinementDecision::keep;
+        return decision;
       });
     }
 

@@ -48,6 +48,17 @@ namespace GrainShear
         "coarsened when twice their sizes stay below tolerance · h*.",
         Patterns::Double(1.));
       prm.add_parameter(
+        "Coarsening strain tolerance",
+        coarsening_strain_tolerance,
+        "Four siblings are coarsened only if the displacements of the five "
+        "nodes coarsening removes differ from the parent's bilinear "
+        "interpolant by less than this times the parent's size: coarsening "
+        "an inhomogeneously deformed family would change its strain, which "
+        "with the children's plastic history is a spurious elastic strain "
+        "(stored energy the mesh change creates). The default is 2 % of "
+        "the steel's yield strain sigma0/E = 4.7e-3.",
+        Patterns::Double(0.));
+      prm.add_parameter(
         "Plastic cell weight",
         plastic_cell_weight,
         "Cost of a steel cell that flows (its points run the return "

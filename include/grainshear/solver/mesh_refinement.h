@@ -22,7 +22,9 @@ namespace GrainShear
      * flows 4 Ẇ_ref wants half its initial size, 16 Ẇ_ref a quarter. Every
      * `Interval` steps a steel cell is refined if h_k > tol · h* (and it is
      * above `Maximum levels`), and four siblings are coarsened if for each
-     * 2 h_k < tol · h* (never below the initial mesh); p4est keeps the 2:1
+     * 2 h_k < tol · h* (never below the initial mesh) and their
+     * displacements lie on the parent's bilinear interpolant to within
+     * `Coarsening strain tolerance` × its size; p4est keeps the 2:1
      * balance. Refining halves h_k, so neither test undoes the other at the
      * next check. The ceramic is elastic (Ẇ^p = 0) and keeps its mesh, and
      * so do its grain boundaries and their strengths.
@@ -34,6 +36,9 @@ namespace GrainShear
       unsigned int max_levels = 2;   ///< refinement levels above the initial mesh
       double reference_work_rate = 0.1; ///< Ẇ_ref (GPa/µs = 1e15 W/m^3)
       double size_tolerance      = 1.5; ///< tol
+      /// Largest difference of the displacements at the nodes coarsening
+      /// removes from the parent's bilinear interpolant, over its size.
+      double coarsening_strain_tolerance = 1e-4;
       /// Load-balancing weight of a steel cell that flows, relative to an
       /// elastic cell (1): doc/adaptivity.md, "Load balance".
       double plastic_cell_weight = 4.;

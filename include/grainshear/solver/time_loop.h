@@ -272,6 +272,14 @@ namespace GrainShear
       /// for its plastic work rate, its initial size in the ceramic.
       double
       target_size(const unsigned int c) const;
+      /// How far the displacements of the family of owned cell @p c are
+      /// from their parent's bilinear interpolant: the largest difference
+      /// at the nodes coarsening would remove over the parent's size (a
+      /// strain; infinite if the family is not all active and owned here).
+      /// @p owned_index maps active cell indices to owned-cell numbers.
+      double
+      coarsening_strain_error(const unsigned int               c,
+                              const std::vector<unsigned int> &owned_index) const;
       /// Whether refining owned steel cell @p c would make p4est's 2:1
       /// balance refine the specimen across a bonded interface.
       bool
