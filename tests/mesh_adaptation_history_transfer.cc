@@ -97,12 +97,8 @@ main(int argc, char **argv)
     "subsection Solver\n subsection Time stepping\n  set End time = 0.01\n"
     " end\n subsection Mesh refinement\n  set Maximum levels = 2\n end\nend\n" +
     GrainShearTests::quiet_output("output_transfer", 0.01);
-  dealii::ParameterHandler              prm;
-  GrainShear::Parameters::RunParameters run;
-  GrainShear::Parameters::read_parameter_string(prm_text, prm, run);
-  std::ofstream                       log("/dev/null");
-  GrainShear::Solver::TimeLoop        loop(run, MPI_COMM_WORLD, log);
-  loop.setup();
+  GrainShearTests::Simulation simulation(prm_text);
+  auto                       &loop = *simulation.loop;
   loop.run();
 
   using Solver::RefinementDecision;

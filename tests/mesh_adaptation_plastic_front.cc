@@ -54,12 +54,8 @@ namespace
   Rows
   run(const std::string &prm_text, const bool refine_anvils, double &dt_ns)
   {
-    dealii::ParameterHandler prm;
-    Parameters::RunParameters run;
-    Parameters::read_parameter_string(prm_text, prm, run);
-    std::ofstream    log("/dev/null");
-    Solver::TimeLoop loop(run, MPI_COMM_WORLD, log);
-    loop.setup();
+    GrainShearTests::Simulation simulation(prm_text);
+    auto                       &loop = *simulation.loop;
     if (refine_anvils)
       loop.adapt_mesh(
         [](unsigned int) { return Solver::RefinementDecision::refine; });

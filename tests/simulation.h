@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,24 @@ namespace GrainShearTests
            std::to_string(history_interval_us) + "\nend\n";
   }
 
+  /// A simulation set up (TimeLoop::setup()) from parameter text, with
+  /// the parameters it refers to kept alive beside it; silent.
+  struct Simulation
+  {
+    explicit Simulation(const std::string &prm_text)
+    {
+      GrainShear::Parameters::read_parameter_string(prm_text, prm, run);
+      loop = std::make_unique<GrainShear::Solver::TimeLoop>(run,
+                                                            MPI_COMM_WORLD,
+                                                            log);
+      loop->setup();
+    }
+    dealii::ParameterHandler                      prm;
+    GrainShear::Parameters::RunParameters         run;
+    std::ofstream                                 log{"/dev/null"};
+    std::unique_ptr<GrainShear::Solver::TimeLoop> loop;
+  };
+
   /// Run a whole simulation from parameter text; returns its history rows.
   /// @p inspect, if given, sees the finished simulation (fields, tables).
   inline std::vector<GrainShear::Output::HistoryRow>
@@ -55,12 +74,8 @@ namespace GrainShearTests
     GrainShear::Solver::StableTimeStep *dt = nullptr,
     const std::function<void(const GrainShear::Solver::TimeLoop &)> &inspect = {})
   {
-    dealii::ParameterHandler              prm;
-    GrainShear::Parameters::RunParameters run;
-    GrainShear::Parameters::read_parameter_string(prm_text, prm, run);
-    std::ofstream                log("/dev/null");
-    GrainShear::Solver::TimeLoop loop(run, MPI_COMM_WORLD, log);
-    loop.setup();
+    Simulation simulation(prm_text);
+    auto      &loop = *simulation.loop;
     loop.run();
     if (dt)
       *dt = loop.time_step();

@@ -74,6 +74,19 @@ namespace GrainShear
           << clean(last.crack_contact_loss) << '\n'
           << "largest crack-face depth (um) = " << 1e6 * last.crack_face_depth
           << '\n';
+      // Adapted meshes (Solver/Mesh refinement) only.
+      const auto cells = [](const HistoryRow &r) {
+        return r.n_cells[0] + r.n_cells[1] + r.n_cells[2];
+      };
+      unsigned int most_cells = 0;
+      for (const HistoryRow &r : rows)
+        most_cells = std::max(most_cells, cells(r));
+      if (most_cells != cells(first) || last.remeshing_energy != 0.)
+        out << "cells, first / largest / final = " << cells(first) << " / "
+            << most_cells << " / " << cells(last) << '\n'
+            << "target cells, final = " << last.n_cells[0] << '\n'
+            << "remeshing energy, final (% E0) = "
+            << clean(last.remeshing_energy) << '\n';
     }
   } // namespace Output
 } // namespace GrainShear
