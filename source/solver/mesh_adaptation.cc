@@ -344,7 +344,10 @@ namespace GrainShear
       triangulation.execute_coarsening_and_refinement();
 
       // 4. The offline data of the new mesh, then the state into it.
-      setup_offline_data();
+      {
+        TimerOutput::Scope inner(timer, "Mesh - offline data of a new mesh");
+        setup_offline_data();
+      }
       for (VectorType *field : {&u, &v})
         field->zero_out_ghost_values();
       std::vector<VectorType *> nodal{&u, &v};
