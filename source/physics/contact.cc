@@ -472,6 +472,21 @@ namespace GrainShear
                       (f == prev[e]) ? (nb.n * l.d < 0.) : (l.n * nb.d < 0.);
                     if (convex && nb.g > 0.)
                       outside = true;
+                    // Behind both lines of a convex end vertex and nearer
+                    // to the end neighbour's (a facet that is no contact
+                    // surface, ContactSurface::before/after): the nearest
+                    // face decides, and it carries no contact. The node's
+                    // depth into the body is its distance to that line,
+                    // not to this segment's: a crack-face node wedged into
+                    // the mouth of a released, not yet failed facet at a
+                    // four-grain point of fig5-polycrystal was 6 nm behind
+                    // the facet and 60 nm behind the failed face's line,
+                    // taken for 60 nm deep the step it slid into the face's
+                    // span, and the run stopped (doc/cohesive.md, "Crack
+                    // faces", "End of a chain").
+                    else if (convex && f >= int(n_contact_segments[master]) &&
+                             nb.g > l.g)
+                      outside = true;
                   }
               if (outside)
                 {
