@@ -30,6 +30,9 @@ Options:
   --seeds N       roughness seeds per variant (default 1): seed k draws the
                   ceramic profile with 2k-1 and the steel's with 2k; the
                   figure shows the mean and the min-max band
+  --adaptive L    refine the anvils adaptively by the plastic work rate,
+                  up to L levels (Solver/Mesh refinement, doc/adaptivity.md;
+                  default 0: the file's fixed mesh)
   --out DIR       output directory (default output/paper)
   --png FILE      figure (default OUT/STUDY.png)
   --replot        only read the histories already in OUT and plot
@@ -154,7 +157,7 @@ def executable():
     return os.path.join(build, "grainshear")
 
 
-def write_prm(directory, text, end_time):
+def write_prm(directory, text, end_time, adaptive_levels=0):
     os.makedirs(directory, exist_ok=True)
     prm = os.path.join(directory, "run.prm")
     with open(os.path.join(SOURCE, "prm", "friction_cell.prm")) as f:
@@ -163,6 +166,10 @@ def write_prm(directory, text, end_time):
     if end_time:
         extra += ("subsection Solver\n  subsection Time stepping\n"
                   f"    set End time = {end_time}\n  end\nend\n")
+    if adaptive_levels > 0:
+        extra += ("subsection Solver\n  subsection Mesh refinement\n"
+                  "    set Adaptive = true\n"
+                  f"    set Maximum levels = {adaptive_levels}\n  end\nend\n")
     extra += ("subsection Output\n"
               f"  set Directory = {os.path.join(directory, 'output')}\n"
               "  set Progress interval = 0\n  set Print timings = false\n"
@@ -277,7 +284,7 @@ def main(argv):
         return 0 if args and args[0] in ("-h", "--help") else 2
     study = args[0]
     options = {"--end-time": "", "--np": "2", "--jobs": "1", "--seeds": "1",
-               "--out": "output/paper", "--png": ""}
+               "--adaptive": "0", "--out": "output/paper", "--png": ""}
     replot = "--replot" in args
     rest = [a for a in args[1:] if a != "--replot"]
     while rest:
@@ -298,7 +305,7 @@ def main(argv):
         for k in range(1, (seeds if seeded else 1) + 1):
             directory = os.path.join(out, slug(label), f"seed-{k}")
             prm = write_prm(directory, text + (seed_text(k) if seeded else ""),
-                            options["--end-time"])
+                            options["--end-time"], int(options["--adaptive"]))
             jobs.append((directory, prm, int(options["--np"])))
             directories.append(directory)
         layout.append((label, directories))
