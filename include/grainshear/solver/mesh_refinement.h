@@ -20,9 +20,10 @@ namespace GrainShear
      *   h* = h_0 · min(1, (Ẇ_ref / Ẇ^p)^{1/2}),
      * h_0 the size of the cell's ancestor in the initial mesh: a cell that
      * flows 4 Ẇ_ref wants half its initial size, 16 Ẇ_ref a quarter. Every
-     * `Interval` steps a steel cell is refined if h_k > tol · h* (and it is
-     * above `Maximum levels`), and four siblings are coarsened if for each
-     * 2 h_k < tol · h* (never below the initial mesh) and their
+     * `Interval` steps a steel cell is refined if h_k > tol · h* (and it has
+     * been refined fewer than `Maximum levels` times), and four siblings
+     * are coarsened if for each 2 h_k < tol · h* (never below the initial
+     * mesh) and their
      * displacements lie on the parent's bilinear interpolant to within
      * `Coarsening strain tolerance` × its size; p4est keeps the 2:1
      * balance. Refining halves h_k, so neither test undoes the other at the
