@@ -32,6 +32,7 @@
 
 #include <cmath>
 
+#include "one_segment_contact.h"
 #include "tests.h"
 
 using namespace GrainShear::Physics;
@@ -46,35 +47,18 @@ namespace
   run(const char *name, const Tensor<1, 2> &s, const bool neighbour, const bool shifts)
   {
     const double um = 1e-6;
-    std::vector<Tensor<1, 2>> x = {vec(-0.0978 * um, -0.5540 * um),
+    const std::vector<Tensor<1, 2>> x = {vec(-0.0978 * um, -0.5540 * um),
                                    vec(0., 0.),
                                    vec(-0.3898 * um, 0.1141 * um),
                                    s};
-    std::vector<Tensor<1, 2>> v(4);
-    std::vector<double>       m(4, 1.);
-    ContactSurface            master, slave;
-    master.nodes   = {0, 1};
-    master.outward = ContactSurface::Outward::right;
-    if (neighbour)
-      master.after = 2;
-    slave.nodes = {3};
     ContactParameters prm;
     prm.position_correction = shifts;
-    ContactKernel kernel;
-    ContactResult result;
-    kernel.reinit(prm, {master, slave}, {{1, 0}}, 0., result);
-    kernel.correct({dealii::make_array_view(x),
-                    dealii::make_array_view(v),
-                    dealii::make_array_view(m),
-                    1e-9},
-                   result);
-    unsigned int l = 0;
-    while (result.node_ids[l] != 3)
-      ++l;
-    const Tensor<1, 2> moved =
-      1e-9 * result.velocity_increment[l] + result.position_increment[l];
+    const auto c = GrainShearTests::correct_one_slave(
+      x, ContactSurface::Outward::right, neighbour, prm);
+    const auto &result = c.result;
+    const Tensor<1, 2> moved = c.moved;
     deallog << name << (neighbour ? ", with the neighbour" : ", without")
-            << ": status " << int(result.surfaces[1][0].status)
+            << ": status " << c.status
             << ", penetration " << 1e9 * result.max_penetration
             << " nm, slave moved by " << 1e9 * moved.norm()
             << " nm, momentum change 0: "

@@ -26,6 +26,7 @@
 
 #include <cmath>
 
+#include "one_segment_contact.h"
 #include "tests.h"
 
 using namespace GrainShear::Physics;
@@ -40,31 +41,14 @@ namespace
   void
   run(const char *name, const Tensor<1, 2> &s, const bool neighbour)
   {
-    std::vector<Tensor<1, 2>> x = {vec(0., 0.), vec(1e-6, 0.), vec(0.5e-6, -0.3e-6), s};
-    std::vector<Tensor<1, 2>> v(4);
-    std::vector<double>       m(4, 1.);
-    ContactSurface            master, slave;
-    master.nodes   = {0, 1};
-    master.outward = ContactSurface::Outward::left;
-    if (neighbour)
-      master.after = 2;
-    slave.nodes = {3};
-    ContactParameters prm;
-    ContactKernel     kernel;
-    ContactResult     result;
-    kernel.reinit(prm, {master, slave}, {{1, 0}}, 0., result);
-    kernel.correct({dealii::make_array_view(x),
-                    dealii::make_array_view(v),
-                    dealii::make_array_view(m),
-                    1e-9},
-                   result);
-    unsigned int l = 0;
-    while (result.node_ids[l] != 3)
-      ++l;
-    const Tensor<1, 2> moved =
-      1e-9 * result.velocity_increment[l] + result.position_increment[l];
+    const auto c = GrainShearTests::correct_one_slave(
+      {vec(0., 0.), vec(1e-6, 0.), vec(0.5e-6, -0.3e-6), s},
+      ContactSurface::Outward::left,
+      neighbour);
+    const auto &result = c.result;
+    const Tensor<1, 2> moved = c.moved;
     deallog << name << (neighbour ? ", with the neighbour" : ", without")
-            << ": status " << int(result.surfaces[1][0].status)
+            << ": status " << c.status
             << ", slave moved by (" << 1e9 * moved[0]
             << ", " << 1e9 * moved[1] << ") nm, momentum change 0: "
             << (result.momentum_change.norm() < 1e-30) << std::endl;
