@@ -364,15 +364,8 @@ namespace GrainShear
             {
               const unsigned int p = e.node[k], next = e.node[(k + 1) % m],
                                  prev = e.node[(k + m - 1) % m];
-              CellData<2> cell;
-              cell.vertices    = {c, middle(prev, p), middle(p, next), vertex(p)};
-              cell.material_id = Body::specimen;
-              mesh.cells.push_back(cell);
-              mesh.grain_of_cell.push_back(e.grain);
-              quads.push_back({{mesh.vertices[cell.vertices[0]],
-                                mesh.vertices[cell.vertices[1]],
-                                mesh.vertices[cell.vertices[2]],
-                                mesh.vertices[cell.vertices[3]]}});
+              const unsigned int before = middle(prev, p), after = middle(p, next);
+              quads.push_back(mesh.add_cell({c, before, after, vertex(p)}, e.grain));
               const auto id = edge_id.find(std::minmax(p, next));
               if (id != edge_id.end())
                 for (const unsigned int end : {p, next})
@@ -509,18 +502,9 @@ namespace GrainShear
         for (unsigned int i = 0; i < nx; ++i)
           {
             const unsigned int g = grain[j * nx + i];
-            CellData<2>        cell;
-            cell.vertices = {vertex(g, i, j),
-                             vertex(g, i + 1, j),
-                             vertex(g, i, j + 1),
-                             vertex(g, i + 1, j + 1)};
-            cell.material_id = Body::specimen;
-            mesh.cells.push_back(cell);
-            mesh.grain_of_cell.push_back(g);
-            quads.push_back({{mesh.vertices[cell.vertices[0]],
-                              mesh.vertices[cell.vertices[1]],
-                              mesh.vertices[cell.vertices[2]],
-                              mesh.vertices[cell.vertices[3]]}});
+            const unsigned int v0 = vertex(g, i, j), v1 = vertex(g, i + 1, j),
+                               v2 = vertex(g, i, j + 1), v3 = vertex(g, i + 1, j + 1);
+            quads.push_back(mesh.add_cell({v0, v1, v2, v3}, g));
             // Left and bottom edges of the pixel: a side of the specimen, or
             // a grain boundary to the neighbour (the left neighbour of the
             // first column is the last one, across x = 0 = L).
@@ -533,21 +517,21 @@ namespace GrainShear
             };
             const unsigned int west = grain[j * nx + (i + nx - 1) % nx];
             if (i == 0)
-              line(cell.vertices[0], cell.vertices[2], BoundaryId::left);
+              line(v0, v2, BoundaryId::left);
             else if (west != g)
-              line(cell.vertices[0], cell.vertices[2], grain_boundary_id);
+              line(v0, v2, grain_boundary_id);
             if (i == nx - 1)
-              line(cell.vertices[1], cell.vertices[3], BoundaryId::right);
+              line(v1, v3, BoundaryId::right);
             else if (grain[j * nx + i + 1] != g)
-              line(cell.vertices[1], cell.vertices[3], grain_boundary_id);
+              line(v1, v3, grain_boundary_id);
             if (j == 0)
-              line(cell.vertices[0], cell.vertices[1], BoundaryId::bottom);
+              line(v0, v1, BoundaryId::bottom);
             else if (grain[(j - 1) * nx + i] != g)
-              line(cell.vertices[0], cell.vertices[1], grain_boundary_id);
+              line(v0, v1, grain_boundary_id);
             if (j == ny - 1)
-              line(cell.vertices[2], cell.vertices[3], BoundaryId::top);
+              line(v2, v3, BoundaryId::top);
             else if (grain[(j + 1) * nx + i] != g)
-              line(cell.vertices[2], cell.vertices[3], grain_boundary_id);
+              line(v2, v3, grain_boundary_id);
           }
       mesh.quality = shape_quality(quads);
       // Square pixels refined uniformly until no cell exceeds the element

@@ -1092,15 +1092,8 @@ namespace GrainShear
                                        r = tri[(k + 2) % 3];
                     const unsigned int m_pq = midpoint(p, q),
                                        m_rp = midpoint(r, p);
-                    CellData<2> cell;
-                    cell.vertices    = {c, m_rp, m_pq, base + p};
-                    cell.material_id = Body::specimen;
-                    mesh.cells.push_back(cell);
-                    mesh.grain_of_cell.push_back(piece.grain);
-                    quads.push_back({{mesh.vertices[c],
-                                      mesh.vertices[m_rp],
-                                      mesh.vertices[m_pq],
-                                      mesh.vertices[base + p]}});
+                    quads.push_back(
+                      mesh.add_cell({c, m_rp, m_pq, base + p}, piece.grain));
                     // The boundary segment p → q (boundary points are
                     // consecutive counter-clockwise) gives two lines, each
                     // from the midpoint to its corner.
@@ -1369,6 +1362,18 @@ namespace GrainShear
       return result;
     }
 
+    std::array<Point<2>, 4>
+    PolycrystalMesh::add_cell(const std::array<unsigned int, 4> &v,
+                              const unsigned int                 grain)
+    {
+      CellData<2> cell;
+      cell.vertices    = {v[0], v[1], v[2], v[3]};
+      cell.material_id = Body::specimen;
+      cells.push_back(cell);
+      grain_of_cell.push_back(grain);
+      return {{vertices[v[0]], vertices[v[1]], vertices[v[2]], vertices[v[3]]}};
+    }
+
     double
     quad_shape_quality(const std::array<Point<2>, 4> &c)
     {
@@ -1487,18 +1492,9 @@ namespace GrainShear
                 const unsigned int prev = (j + m - 1) % m, next = (j + 1) % m;
                 // counter-clockwise C, b_prev, b_j, b_next; deal.II order
                 // 0 = C, 1 = b_prev, 2 = b_next, 3 = b_j
-                CellData<2> cell;
-                cell.vertices    = {base,
-                                    base + 1 + prev,
-                                    base + 1 + next,
-                                    base + 1 + j};
-                cell.material_id = Body::specimen;
-                mesh.cells.push_back(cell);
-                mesh.grain_of_cell.push_back(piece.grain);
-                quads.push_back({{mesh.vertices[cell.vertices[0]],
-                                  mesh.vertices[cell.vertices[1]],
-                                  mesh.vertices[cell.vertices[2]],
-                                  mesh.vertices[cell.vertices[3]]}});
+                quads.push_back(mesh.add_cell(
+                  {base, base + 1 + prev, base + 1 + next, base + 1 + j},
+                  piece.grain));
                 // lines 1 = (b_prev, b_j) and 3 = (b_next, b_j): both point
                 // to the quad corner, on whichever side of the edge
                 for (const auto &[from, edge] :

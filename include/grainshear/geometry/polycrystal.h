@@ -243,6 +243,11 @@ namespace GrainShear
       /// Grain id of each cell, in the order of cells (= coarse cell index).
       std::vector<unsigned int> grain_of_cell;
       unsigned int              n_grains = 0;
+
+      /// Append a specimen cell of grain @p grain with vertex indices
+      /// @p v (deal.II order); returns its vertices (for shape_quality()).
+      std::array<dealii::Point<2>, 4>
+      add_cell(const std::array<unsigned int, 4> &v, const unsigned int grain);
       /// Quality of the coarse cells.
       ShapeQuality quality;
       /// Uniform refinements after which no cell has h_k = P_k / 4 above
