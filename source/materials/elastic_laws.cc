@@ -95,7 +95,7 @@ namespace GrainShear
       GRAINSHEAR_LANE_TARGETS unsigned int
       anisotropic_hencky_lanes(const LaneInput &in, LaneOutput &out)
       {
-        Double D[3][3], Dzz[3];
+        Double D[3][3], Dzz[3], e[3], e_zz, e_energy;
         for (unsigned int l = 0; l < Lanes::width; ++l)
           {
             const auto &law =
@@ -105,7 +105,10 @@ namespace GrainShear
                 for (unsigned int b = 0; b < 3; ++b)
                   D[a][b].v[l] = law.D.in_plane[a][b];
                 Dzz[a].v[l] = law.D.zz_row[a];
+                e[a].v[l]   = law.eigenstress.in_plane[a];
               }
+            e_zz.v[l]     = law.eigenstress.zz;
+            e_energy.v[l] = law.eigenstress.energy_density;
           }
         for (unsigned int q = 0; q < LaneInput::n_q; ++q)
           {
@@ -121,15 +124,18 @@ namespace GrainShear
             h[2] = 2. * h[2];
             Double s[3];
             for (unsigned int a = 0; a < 3; ++a)
-              s[a] = D[a][0] * h[0] + D[a][1] * h[1] + D[a][2] * h[2];
+              s[a] = D[a][0] * h[0] + D[a][1] * h[1] + D[a][2] * h[2] - e[a];
             Lanes::store(F00 * s[0] + F01 * s[2], out.first_piola[q][0]);
             Lanes::store(F00 * s[2] + F01 * s[1], out.first_piola[q][1]);
             Lanes::store(F10 * s[0] + F11 * s[2], out.first_piola[q][2]);
             Lanes::store(F10 * s[2] + F11 * s[1], out.first_piola[q][3]);
             const Double J = F00 * F11 - F01 * F10;
-            Lanes::store((Dzz[0] * h[0] + Dzz[1] * h[1] + Dzz[2] * h[2]) / J,
-                         out.sigma_zz[q]);
-            Lanes::store(0.5 * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]),
+            Lanes::store(
+              (Dzz[0] * h[0] + Dzz[1] * h[1] + Dzz[2] * h[2] - e_zz) / J,
+              out.sigma_zz[q]);
+            Lanes::store(0.5 * ((s[0] - e[0]) * h[0] + (s[1] - e[1]) * h[1] +
+                                (s[2] - e[2]) * h[2]) +
+                           e_energy,
                          out.stored_energy_density[q]);
           }
         zero_plastic_outputs(out);
@@ -188,9 +194,12 @@ namespace GrainShear
       return isotropic_hencky_lanes(in, out);
     }
 
-    AnisotropicHencky::AnisotropicHencky(const PlaneStrainStiffness &stiffness,
-                                         const double                density)
+    AnisotropicHencky::AnisotropicHencky(
+      const PlaneStrainStiffness   &stiffness,
+      const double                  density,
+      const PlaneStrainEigenstress &eigenstress)
       : D(stiffness)
+      , eigenstress(eigenstress)
       , rho(density)
       , c_max(max_in_plane_wave_speed(stiffness, density))
     {}
@@ -203,6 +212,10 @@ namespace GrainShear
         << " GPa, D22 = " << D.in_plane[1][1] / 1e9
         << " GPa, D33 = " << D.in_plane[2][2] / 1e9 << " GPa, rho = " << rho
         << " kg/m^3, c_max = " << c_max << " m/s";
+      if (eigenstress.energy_density != 0.)
+        s << ", residual eigenstress (" << eigenstress.in_plane[0] / 1e6 << ", "
+          << eigenstress.in_plane[1] / 1e6 << ", "
+          << eigenstress.in_plane[2] / 1e6 << ") MPa";
       return s.str();
     }
 

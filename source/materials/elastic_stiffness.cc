@@ -103,6 +103,31 @@ namespace GrainShear
       return D;
     }
 
+    PlaneStrainEigenstress
+    rotated_eigenstress(const VoigtStiffness        &crystal,
+                        const dealii::Tensor<2, 3>  &R,
+                        const std::array<double, 3> &crystal_eigenstrain)
+    {
+      // In the crystal frame a normal eigenstrain gives a normal stress
+      // (C couples normal components only to normal ones); σ*' = R σ* Rᵀ.
+      std::array<double, 3> sigma{};
+      PlaneStrainEigenstress out;
+      for (unsigned int a = 0; a < 3; ++a)
+        {
+          for (unsigned int b = 0; b < 3; ++b)
+            sigma[a] += crystal[a][b] * crystal_eigenstrain[b];
+          out.energy_density += 0.5 * sigma[a] * crystal_eigenstrain[a];
+        }
+      for (unsigned int a = 0; a < 3; ++a)
+        {
+          out.in_plane[0] += R[0][a] * R[0][a] * sigma[a];
+          out.in_plane[1] += R[1][a] * R[1][a] * sigma[a];
+          out.in_plane[2] += R[0][a] * R[1][a] * sigma[a];
+          out.zz += R[2][a] * R[2][a] * sigma[a];
+        }
+      return out;
+    }
+
     std::array<double, 2>
     in_plane_wave_speeds(const PlaneStrainStiffness &D,
                          const double                rho,

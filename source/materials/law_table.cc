@@ -1,3 +1,5 @@
+#include <deal.II/base/symmetric_tensor.h>
+
 #include <grainshear/materials/anisotropic_hencky.h>
 #include <grainshear/materials/isotropic_hencky.h>
 #include <grainshear/materials/j2_thermoviscoplastic.h>
@@ -196,6 +198,20 @@ namespace GrainShear
                         thermal_conductivity,
                         "k of the ceramic (W/m/K), Table 3.",
                         Patterns::Double(0.));
+      prm.add_parameter(
+        "Thermal expansion a",
+        thermal_expansion_a,
+        "Linear thermal expansion perpendicular to the crystal axis 3 (the c "
+        "axis of alumina), 1e-6/K; used by Solver/Residual stress. The "
+        "default is a secant value of sapphire between room temperature and "
+        "about 1500 K (doc/residual_stress.md).",
+        Patterns::Double(-100., 100.));
+      prm.add_parameter(
+        "Thermal expansion c",
+        thermal_expansion_c,
+        "Linear thermal expansion along the crystal axis 3 (1e-6/K); see "
+        "Thermal expansion a.",
+        Patterns::Double(-100., 100.));
       prm.leave_subsection();
       prm.leave_subsection();
     }
@@ -406,6 +422,10 @@ namespace GrainShear
           laws.emplace_back(std::make_unique<IsotropicHencky>(s));
         }
       orientations.emplace_back();
+      stiffness_of_law.push_back(rotated_plane_strain_stiffness(
+        isotropic_stiffness(1e9 * steel.youngs_modulus_GPa, steel.poisson_ratio),
+        Tensor<2, 3>(unit_symmetric_tensor<3>())));
+      eigenstress_of_law.emplace_back();
       if (ceramic.model == "isotropic")
         {
           IsotropicHencky::Parameters c;
@@ -414,7 +434,20 @@ namespace GrainShear
           c.density        = ceramic.density;
           laws.emplace_back(std::make_unique<IsotropicHencky>(c));
           orientations.emplace_back();
+          stiffness_of_law.push_back(rotated_plane_strain_stiffness(
+            isotropic_stiffness(c.youngs_modulus, c.poisson_ratio),
+            Tensor<2, 3>(unit_symmetric_tensor<3>())));
+          eigenstress_of_law.emplace_back();
         }
+    }
+
+    void
+    LawTable::set_residual_cooling(const double temperature_change)
+    {
+      AssertThrow(law_of_grain.empty(),
+                  ExcMessage("LawTable::set_residual_cooling() after the "
+                             "first grain law was made."));
+      residual_cooling = temperature_change;
     }
 
     unsigned int
@@ -447,9 +480,22 @@ namespace GrainShear
           else
             o = grain_orientation(ceramic, grain);
           law_of_grain[grain] = laws.size();
+          const double alpha_a = 1e-6 * ceramic.thermal_expansion_a;
+          const double alpha_c = 1e-6 * ceramic.thermal_expansion_c;
+          const double alpha_mean = (2. * alpha_a + alpha_c) / 3.;
+          const PlaneStrainEigenstress eigenstress =
+            (residual_cooling == 0.) ?
+              PlaneStrainEigenstress() :
+              rotated_eigenstress(crystal_stiffness,
+                                  o.rotation,
+                                  {{(alpha_a - alpha_mean) * residual_cooling,
+                                    (alpha_a - alpha_mean) * residual_cooling,
+                                    (alpha_c - alpha_mean) * residual_cooling}});
+          stiffness_of_law.push_back(
+            rotated_plane_strain_stiffness(crystal_stiffness, o.rotation));
+          eigenstress_of_law.push_back(eigenstress);
           laws.emplace_back(std::make_unique<AnisotropicHencky>(
-            rotated_plane_strain_stiffness(crystal_stiffness, o.rotation),
-            ceramic.density));
+            stiffness_of_law.back(), ceramic.density, eigenstress));
           orientations.push_back(o);
         }
       return law_of_grain[grain];

@@ -16,6 +16,12 @@ namespace GrainShear
      * the stored energy ½ H:𝒞:H reported here is exact only to O(|H|³);
      * at the strains of the simulations (|H| ~ 1e-2) that is below 1e-2 of
      * the stored energy and shows up as such in the energy balance.
+     *
+     * A grain may carry a constant eigenstrain ε* (the residual thermal
+     * strain of the cooling pre-step, solver/residual_stress.h), through
+     * its stress s* = 𝒞 : ε*: S = 𝒞 : (H − ε*) = 𝒞 : H − s*, with ε_zz = 0
+     * in plane strain, and W = ½ (H − ε*) : 𝒞 : (H − ε*)
+     * = ½ S : H − ½ s* : H + ½ ε* : 𝒞 : ε* over the in-plane H.
      */
     class AnisotropicHencky : public BulkLaw
     {
@@ -23,9 +29,12 @@ namespace GrainShear
       /**
        * @param stiffness plane-strain stiffness of the rotated grain (Pa)
        * @param density   ρ (kg/m^3)
+       * @param eigenstress s* = 𝒞 : ε* of a constant eigenstrain (none by
+       *        default)
        */
-      AnisotropicHencky(const PlaneStrainStiffness &stiffness,
-                        const double                density);
+      AnisotropicHencky(const PlaneStrainStiffness   &stiffness,
+                        const double                  density,
+                        const PlaneStrainEigenstress &eigenstress = {});
 
       std::string
       description() const override;
@@ -68,19 +77,24 @@ namespace GrainShear
         double             s[3];
         for (unsigned int a = 0; a < 3; ++a)
           s[a] = D.in_plane[a][0] * h[0] + D.in_plane[a][1] * h[1] +
-                 D.in_plane[a][2] * h[2];
+                 D.in_plane[a][2] * h[2] - eigenstress.in_plane[a];
         P[0][0]        = F[0][0] * s[0] + F[0][1] * s[2];
         P[0][1]        = F[0][0] * s[2] + F[0][1] * s[1];
         P[1][0]        = F[1][0] * s[0] + F[1][1] * s[2];
         P[1][1]        = F[1][0] * s[2] + F[1][1] * s[1];
         const double J = F[0][0] * F[1][1] - F[0][1] * F[1][0];
-        sigma_zz =
-          (D.zz_row[0] * h[0] + D.zz_row[1] * h[1] + D.zz_row[2] * h[2]) / J;
-        energy_density = 0.5 * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]);
+        const double *e = eigenstress.in_plane.data();
+        sigma_zz = (D.zz_row[0] * h[0] + D.zz_row[1] * h[1] +
+                    D.zz_row[2] * h[2] - eigenstress.zz) /
+                   J;
+        energy_density = 0.5 * ((s[0] - e[0]) * h[0] + (s[1] - e[1]) * h[1] +
+                                (s[2] - e[2]) * h[2]) +
+                         eigenstress.energy_density;
       }
 
-      const PlaneStrainStiffness D;
-      const double               rho;
+      const PlaneStrainStiffness   D;
+      const PlaneStrainEigenstress eigenstress;
+      const double                 rho;
       const double               c_max;
     };
   } // namespace Materials

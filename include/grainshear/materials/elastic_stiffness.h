@@ -50,6 +50,27 @@ namespace GrainShear
       std::array<double, 3> zz_row;
     };
 
+    /**
+     * The stress C : ε* of an eigenstrain ε* (a thermal strain) given in the
+     * crystal frame by its normal components (shears zero), rotated to the
+     * global frame by @p R: the in-plane components (xx, yy, xy), σ*_zz and
+     * the energy density ½ ε* : C : ε* of the eigenstrain held at zero total
+     * strain (plane strain: ε_zz = 0; the out-of-plane shears of a general
+     * rotation carry no in-plane force and are left out, as in
+     * rotated_plane_strain_stiffness()).
+     */
+    struct PlaneStrainEigenstress
+    {
+      std::array<double, 3> in_plane{};
+      double                zz             = 0.;
+      double                energy_density = 0.;
+    };
+
+    PlaneStrainEigenstress
+    rotated_eigenstress(const VoigtStiffness        &crystal,
+                        const dealii::Tensor<2, 3>  &R,
+                        const std::array<double, 3> &crystal_eigenstrain);
+
     /// Rotate @p crystal by @p R (C'_ijkl = R_ia R_jb R_kc R_ld C_abcd),
     /// reduce.
     PlaneStrainStiffness

@@ -72,6 +72,10 @@ namespace GrainShear
       unsigned int seed          = 1; ///< seed of the random orientations
       double specific_heat        = 795.; ///< c (J/kg/K), Table 3
       double thermal_conductivity = 26.;  ///< k (W/m/K), Table 3
+      /// Linear thermal expansion perpendicular to and along the crystal
+      /// axis 3 (the c axis), 1e-6/K: secant values of sapphire between
+      /// room temperature and ~1500 K (doc/residual_stress.md).
+      double thermal_expansion_a = 8.3, thermal_expansion_c = 9.1;
 
       void
       declare(dealii::ParameterHandler &prm);
@@ -140,6 +144,34 @@ namespace GrainShear
       unsigned int
       law_index(const bool in_specimen, const unsigned int grain);
 
+      /**
+       * Give the anisotropic grains the residual eigenstrain of a cooling by
+       * @p temperature_change (K, negative when cooling) from a stress-free
+       * state: ε* = (α − ᾱ I) ΔT with α = diag(α_a, α_a, α_c) in the crystal
+       * frame and ᾱ = (2 α_a + α_c)/3 (solver/residual_stress.h: the
+       * aggregate's mean contraction is taken up by the reference
+       * configuration; the mismatch of each grain with it stays). Call
+       * before the first law_index().
+       */
+      void
+      set_residual_cooling(const double temperature_change);
+
+      /// The small-strain plane-strain stiffness of law @p index at F = I
+      /// (the elastic part for the steel).
+      const PlaneStrainStiffness &
+      small_strain_stiffness(const unsigned int index) const
+      {
+        return stiffness_of_law[index];
+      }
+
+      /// The eigenstress s* = 𝒞 : ε* of law @p index (zero without an
+      /// eigenstrain).
+      const PlaneStrainEigenstress &
+      eigenstress(const unsigned int index) const
+      {
+        return eigenstress_of_law[index];
+      }
+
       /// The label of every grain id (StackMesh::grain_label), by which an
       /// orientation file names its grains.
       void
@@ -184,6 +216,10 @@ namespace GrainShear
     private:
       const CeramicParameters               ceramic;
       std::vector<std::unique_ptr<BulkLaw>> laws;
+      std::vector<PlaneStrainStiffness>     stiffness_of_law;
+      std::vector<PlaneStrainEigenstress>   eigenstress_of_law;
+      /// ΔT of set_residual_cooling() (K); 0: no residual eigenstrain.
+      double residual_cooling = 0.;
       std::vector<GrainOrientation>         orientations;
       /// Orientation = file: the file's orientations, and each grain's label.
       std::map<std::uint64_t, GrainOrientation> orientation_of_label;
