@@ -87,6 +87,8 @@ namespace GrainShear
             << "target cells, final = " << last.n_cells[0] << '\n'
             << "remeshing energy, final (% E0) = "
             << clean(last.remeshing_energy) << '\n';
+      for (const auto &[name, value] : facts.more)
+        out << name << " = " << value << '\n';
     }
   } // namespace Output
 } // namespace GrainShear

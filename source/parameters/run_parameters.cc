@@ -27,6 +27,7 @@ namespace GrainShear
       heat.declare(prm);
       time_stepping.declare(prm);
       mesh_refinement.declare(prm);
+      residual_stress.declare(prm);
       output.declare(prm);
       contact.declare(prm);
       prm.enter_subsection("Materials");
@@ -52,6 +53,21 @@ namespace GrainShear
       (void)law;
       const Materials::LawTable laws(steel, ceramic);
       (void)laws;
+      if (residual_stress.enabled)
+        {
+          const std::string where = "Solver/Residual stress/Enabled = true";
+          AssertThrow(ceramic.model == "anisotropic",
+                      ExcMessage(where + " needs Materials/Ceramic/Model = "
+                                         "anisotropic (isotropic grains have "
+                                         "no thermal mismatch)."));
+          AssertThrow(stack.target_interface == "contact" &&
+                        (!stack.with_flyer || stack.flyer_interface == "contact"),
+                      ExcMessage(where + " needs Geometry/Stack/Target "
+                                         "interface = contact and, with a "
+                                         "flyer, Flyer interface = contact: "
+                                         "the specimen is cooled on its own, "
+                                         "not bonded to the anvils."));
+        }
       AssertThrow(heat.initial_temperature < steel.melting_temperature,
                   ExcMessage("Physics/Heat/Initial temperature (" +
                              std::to_string(int(heat.initial_temperature)) +

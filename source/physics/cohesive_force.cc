@@ -382,6 +382,30 @@ namespace GrainShear
     }
 
     void
+    CohesiveForce::mark_failed(const std::vector<std::uint64_t> &facet_ids,
+                               const VectorType                 &u)
+    {
+      double          uk[8];
+      FacetKinematics kin;
+      for (unsigned int k = 0; k < facet_law.size(); ++k)
+        if (std::binary_search(facet_ids.begin(),
+                               facet_ids.end(),
+                               facets[k].facet_id))
+          {
+            for (unsigned int i = 0; i < 8; ++i)
+              uk[i] = u.local_element(indices[8 * k + i]);
+            facet_kinematics(uk, &shape[8 * k], &geometry[7 * k], kin);
+            for (unsigned int e = 0; e < 2; ++e)
+              {
+                auto &s         = state_old[2 * k + e];
+                s.lambda_max    = 1.;
+                s.friction_slip = kin.jump[e] * kin.t;
+                state_new[2 * k + e] = s;
+              }
+          }
+    }
+
+    void
     CohesiveForce::append_new_failures(std::vector<std::uint64_t> &ids)
     {
       reported.resize(state_old.size(), 0);

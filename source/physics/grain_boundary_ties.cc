@@ -490,6 +490,21 @@ namespace GrainShear
     }
 
     void
+    GrainBoundaryTies::mark_failed(const std::vector<std::uint64_t> &facet_ids)
+    {
+      for (unsigned int q = 0; q < points.size(); ++q)
+        if (std::binary_search(facet_ids.begin(),
+                               facet_ids.end(),
+                               facets[points[q].facet].facet_id))
+          {
+            auto &s      = state_old[q];
+            s.lambda_max = 1.;
+            s.mode       = CohesiveExtrinsic::Mode::failed;
+            state_new[q] = s;
+          }
+    }
+
+    void
     GrainBoundaryTies::tie_velocities(VectorType  &v,
                                       VectorType  *u,
                                       const double dt,

@@ -51,8 +51,11 @@ namespace GrainShear
         "stiffness of a tied grain-boundary point in the static problem, "
         "as a multiple of E/l (E the grain boundaries' Young's modulus, l "
         "the facet length); the residual state is that of rigid ties to "
-        "about 1/factor. (Intrinsic boundaries use their own initial "
-        "stiffness.)",
+        "about 1/factor (the rms stress of the 2 um test specimen moves by "
+        "0.07 % from 100 to 1000). Stiffer springs cost CG iterations where "
+        "the partition cuts grain boundaries (there 75 on 1 rank and 146 on "
+        "2 at 100, 21 and 469 at 1000). Intrinsic boundaries use their own "
+        "initial stiffness.",
         Patterns::Double(1.));
       prm.add_parameter("Tolerance",
                         tolerance,

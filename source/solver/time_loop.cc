@@ -45,6 +45,10 @@ namespace GrainShear
     TimeLoop::setup()
     {
       TimerOutput::Scope scope(timer, "Setup - mesh, tables, initial state");
+      if (run_parameters.residual_stress.enabled)
+        laws.set_residual_cooling(
+          run_parameters.heat.initial_temperature -
+          run_parameters.residual_stress.stress_free_temperature);
       build_mesh();
       setup_offline_data();
       initialize_state();
@@ -268,6 +272,8 @@ namespace GrainShear
 
       // The specimen and the flyer move at v0, the target rests.
       u = 0.;
+      if (run_parameters.residual_stress.enabled)
+        cool_specimen();
       const Tensor<1, 2> v0 = loading.flyer_velocity();
       Physics::initial_velocity(
         dofs,
@@ -307,6 +313,12 @@ namespace GrainShear
       boundary_work = 0;
       plastic_work  = 0;
       compute_internal_forces(0.);
+      // Facets cracked in the cooling pre-step come in failed with their
+      // G_IC booked by the law: energy of the cooling, not of this run.
+      cooling_dissipation =
+        with_cohesive ?
+          Utilities::MPI::sum(cohesive_sums.dissipated_energy, comm) :
+          0.;
       boundary_power = 0;
       half_kick_energy         = 0.;
       largest_crack_face_depth = 0.;
@@ -390,6 +402,15 @@ namespace GrainShear
               << " interface(s), "
               << contact.n_nodes() << " surface nodes, friction coefficient "
               << run_parameters.contact.friction_coefficient << std::endl;
+      if (run_parameters.residual_stress.enabled)
+        {
+          pcout << "Residual stress (cooling pre-step, "
+                << "doc/residual_stress.md):";
+          for (const auto &[name, value] : residual_stress_figures())
+            pcout << "\n  " << name.substr(name.find(':') + 2) << ": "
+                  << value;
+          pcout << std::endl;
+        }
     }
 
     StableTimeStep
@@ -866,7 +887,8 @@ namespace GrainShear
       if (with_cohesive)
         {
           row.cohesive_stored_energy       = global[coh_stored];
-          row.cohesive_dissipated_energy   = global[coh_dissipated];
+          row.cohesive_dissipated_energy =
+            global[coh_dissipated] - cooling_dissipation;
           row.grain_boundary_friction_work = global[coh_friction];
           row.cracked_fraction_softening =
             global[coh_softening] / cohesive.total_length();
@@ -1538,7 +1560,10 @@ namespace GrainShear
       std::ofstream     summary(name);
       Output::write_run_summary(summary,
                                 history_rows,
-                                {initial_time_step, stable_step.dt, stop_reason});
+                                {initial_time_step,
+                                 stable_step.dt,
+                                 stop_reason,
+                                 residual_stress_figures()});
       AssertThrow(summary.good(),
                   ExcMessage("Could not write the run summary " + name +
                              " (Output/Summary file)."));

@@ -5,6 +5,7 @@
 
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace GrainShear
@@ -19,6 +20,9 @@ namespace GrainShear
       /// Why the run stopped early (the stop's diagnostic), empty if it
       /// reached its end time or step limit.
       std::string stop_reason;
+      /// Further "name = value" lines of parts of the run that only some
+      /// runs have (the cooling pre-step), written as given, last.
+      std::vector<std::pair<std::string, double>> more;
     };
 
     /**

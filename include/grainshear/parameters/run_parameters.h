@@ -14,6 +14,7 @@
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/physics/loading.h>
 #include <grainshear/solver/mesh_refinement.h>
+#include <grainshear/solver/residual_stress.h>
 #include <grainshear/solver/time_stepping.h>
 
 #include <array>
@@ -46,6 +47,7 @@ namespace GrainShear
       Physics::HeatParameters        heat;
       Solver::TimeSteppingParameters time_stepping;
       Solver::MeshRefinementParameters mesh_refinement;
+      Solver::ResidualStressParameters residual_stress;
       Output::OutputParameters       output;
 
       /// Declare every entry in @p prm, bound to the members above.

@@ -200,6 +200,18 @@ namespace GrainShear
       void
       load_state(const StateRecords &records);
 
+      /**
+       * Start the facets in @p facet_ids (sorted; any rank's) as failed:
+       * λ_d = 1 and no dissipation booked (they cracked before the run, in
+       * the cooling pre-step, solver/residual_stress.h), the friction slip
+       * at their current slip for @p u (ghosted), so the failed faces start
+       * without shear. Their failure is reported to the crack-face contact
+       * as a new one.
+       */
+      void
+      mark_failed(const std::vector<std::uint64_t> &facet_ids,
+                  const VectorType                 &u);
+
       /// Append to @p ids the facet id of every point whose committed
       /// history has failed since the last call (CrackFaceContact).
       void

@@ -164,6 +164,11 @@ namespace GrainShear
       void
       load_state(const StateRecords &records);
 
+      /// As CohesiveForce::mark_failed(): the points homed here of the
+      /// facets in @p facet_ids (sorted) start failed, untied.
+      void
+      mark_failed(const std::vector<std::uint64_t> &facet_ids);
+
       /// As CohesiveForce::append_new_failures(), for the points homed here.
       void
       append_new_failures(std::vector<std::uint64_t> &ids);

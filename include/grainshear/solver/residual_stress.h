@@ -33,7 +33,7 @@ namespace GrainShear
       /// Stiffness of a tied (extrinsic) grain-boundary point in the
       /// static problem, × E/l (E the grain-boundary Young's modulus, l
       /// the facet length).
-      double tie_stiffness_factor = 1e3;
+      double tie_stiffness_factor = 1e2;
       double tolerance            = 1e-10; ///< CG: ‖r‖ ≤ tolerance ‖f‖
       unsigned int max_iterations = 2000;
       /// Rounds of releasing the grain boundaries whose traction reaches

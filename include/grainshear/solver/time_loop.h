@@ -17,6 +17,7 @@
 #include <grainshear/physics/dof_tables.h>
 #include <grainshear/physics/grain_boundary_ties.h>
 #include <grainshear/physics/heat_conduction.h>
+#include <grainshear/solver/residual_stress.h>
 #include <grainshear/solver/time_stepping.h>
 
 #include <array>
@@ -305,6 +306,15 @@ namespace GrainShear
       std::vector<CouplingState>
       coupling_states();
 
+      /// The cooling pre-step (Solver/Residual stress): u of the specimen
+      /// in equilibrium with the grains' residual eigenstrain and intact
+      /// grain boundaries (source/solver/cooling_pre_step.cc).
+      void
+      cool_specimen();
+      /// The pre-step's figures for the setup report and the run summary.
+      std::vector<std::pair<std::string, double>>
+      residual_stress_figures() const;
+
       /// Couplings beyond the cell neighbourhood (grain boundaries, contact
       /// interfaces): their partner DoFs become extra ghosts, then their
       /// tables are built. Before any vector is initialized.
@@ -400,6 +410,10 @@ namespace GrainShear
         component_of_dof; ///< 0: x, 1: y, per owned DoF
 
       std::vector<std::string> mesh_report; ///< what the mesh builder said
+      ResidualStressReport     residual_stress; ///< of cool_specimen()
+      /// Cohesive dissipation at the start (J/m): the facets cracked in
+      /// cooling; the histories count dissipation from there.
+      double cooling_dissipation = 0.;
       /// Per coarse cell its grain (invalid in steel), from the mesh builder.
       std::vector<unsigned int> grain_of_coarse_cell;
       std::vector<double> density_of_cell; ///< per owned cell (kg/m^3)
