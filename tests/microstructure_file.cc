@@ -14,7 +14,7 @@
 //     every cell convex. The file also builds a stack through
 //     make_stack_mesh (specimen cells 28, periodic faces paired).
 // (2) Broken files, each refused with a message that names the file and
-//     the line or the position: MSH 4.1; a node outside the specimen; an
+//     the line or the position: MSH 4.1 binary; a node outside the specimen; an
 //     element without a physical tag; a hole (one triangle missing); a node
 //     on x = L moved off its partner's height (not periodic).
 // (3) Labelled images of 4 x 4 pixels of 1 µm: the same four squares as
@@ -24,6 +24,18 @@
 //     boundaries on x = 1, 2, 3 and x = 0 = L (16 µm) and y = 1, 2, 3
 //     (12 µm), 28 µm. Refused: a row with a missing pixel, non-square pixels
 //     (4 x 3 pixels on 4 x 4 µm).
+// (4) The four squares of (1) as MSH 4.1 ASCII: nodes in blocks of points,
+//     a curve (parametric) and surfaces, in another order than in (1);
+//     elements in blocks per surface (physical tags 11 to 14 in $Entities),
+//     with a block of lines and one of points (ignored) and a surface
+//     without a physical tag or elements (ignored). Reference: the MSH 2.2
+//     reading of (1), exactly (vertices, cells, grains, boundary lines,
+//     labels, quality), and the same report line. Then broken MSH 4.1
+//     files, each message printed (file and line): MSH 4.0; a truncated
+//     node block; a wrong node count; a node tag not found; an element type
+//     that is neither triangle nor quadrilateral in a surface; a surface of
+//     elements without a physical tag, and one with two; too few element
+//     blocks announced; $Elements without $Entities.
 
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/tria.h>
@@ -77,6 +89,70 @@ namespace
     add("2 8 5 10", 14);
     add("1 1 2", 99); // a line: ignored
     return e + std::to_string(n) + "\n" + body + "$EndElements\n";
+  }
+
+  // The geometry of nodes and elements(false, false) as MSH 4.1: points
+  // 1 to 4 at the specimen's corners, curve 1 its bottom (physical 99),
+  // surfaces 1 to 4 the grains 11 to 14, surface 5 untagged and empty.
+  const char *entities41 = "$Entities\n4 2 5 0\n"
+                           "1 0 0 0 0\n2 4 0 0 0\n3 4 4 0 0\n4 0 4 0 1 98\n"
+                           "1 0 0 0 4 0 0 1 99 2 1 -2\n"
+                           "2 0 0 0 0 4 0 0 2 1 -4\n"
+                           "1 0 0 0 2 2 0 1 11 0\n"
+                           "2 2 0 0 4 2 0 1 12 0\n"
+                           "3 0 2 0 2 4 0 1 13 0\n"
+                           "4 2 2 0 4 4 0 1 14 0\n"
+                           "5 0 0 0 4 4 0 0 0\n"
+                           "$EndEntities\n";
+  const char *nodes41 = "$Nodes\n5 10 1 10\n"
+                        "0 1 0 1\n1\n0 0 0\n"
+                        "0 2 0 1\n3\n4 0 0\n"
+                        "1 1 1 1\n2\n2 0 0 0.5\n"
+                        "2 5 0 6\n4\n5\n6\n7\n8\n9\n"
+                        "0 2 0\n2 2 0\n4 2 0\n0 4 0\n2 4 0\n4 4 0\n"
+                        "2 4 1 1\n10\n3 3 0 0.5 0.5\n"
+                        "$EndNodes\n";
+  const char *elements41 = "$Elements\n6 11 1 102\n"
+                           "1 1 1 1\n101 1 2\n"
+                           "2 1 2 2\n1 1 2 5\n2 1 5 4\n"
+                           "2 2 2 2\n3 2 3 6\n4 2 6 5\n"
+                           "2 3 3 1\n5 4 5 8 7\n"
+                           "2 4 2 4\n6 5 6 10\n7 6 9 10\n8 9 8 10\n"
+                           "9 8 5 10\n"
+                           "0 4 15 1\n102 7\n"
+                           "$EndElements\n";
+
+  /// @p text with @p from replaced by @p to (once; it must be there).
+  std::string
+  replaced(std::string text, const std::string &from, const std::string &to)
+  {
+    const auto at = text.find(from);
+    AssertThrow(at != std::string::npos, ExcInternalError());
+    return text.replace(at, from.size(), to);
+  }
+
+  /// Whether two meshes are the same, exactly.
+  bool
+  same(const PolycrystalMesh &a, const PolycrystalMesh &b)
+  {
+    bool equal = a.vertices == b.vertices && a.cells.size() == b.cells.size() &&
+                 a.grain_of_cell == b.grain_of_cell &&
+                 a.n_grains == b.n_grains &&
+                 a.global_refinements == b.global_refinements &&
+                 a.quality.min == b.quality.min &&
+                 a.quality.mean == b.quality.mean &&
+                 a.quality.min_corner_sine == b.quality.min_corner_sine &&
+                 a.boundary.boundary_lines.size() ==
+                   b.boundary.boundary_lines.size();
+    for (unsigned int c = 0; equal && c < a.cells.size(); ++c)
+      equal = a.cells[c].vertices == b.cells[c].vertices &&
+              a.cells[c].material_id == b.cells[c].material_id;
+    for (unsigned int l = 0; equal && l < a.boundary.boundary_lines.size(); ++l)
+      equal = a.boundary.boundary_lines[l].vertices ==
+                b.boundary.boundary_lines[l].vertices &&
+              a.boundary.boundary_lines[l].boundary_id ==
+                b.boundary.boundary_lines[l].boundary_id;
+    return equal;
   }
 
   void
@@ -179,7 +255,7 @@ main(int argc, char **argv)
   outside.replace(outside.find("10 3 3 0"), 8, "10 3 5 0");
   std::vector<std::tuple<std::string, std::string, std::string>> cases = {
     {"v41.msh",
-     "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n",
+     "$MeshFormat\n4.1 1 8\n$EndMeshFormat\n",
      "'v41.msh', line 2: MSH version '4.1'"},
     {"outside.msh",
      format + outside + elements(false, false),
@@ -224,5 +300,61 @@ main(int argc, char **argv)
       deallog << name << ": refused with the expected message "
               << (what.find(expected) != std::string::npos ? "yes" : "NO: " + what)
               << std::endl;
+    }
+  // (4)
+  const std::string format41 = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+  const std::string four41   = format41 + names + entities41 + nodes41 +
+                             elements41;
+  write("four41.msh", four41);
+  std::vector<std::uint64_t> labels41;
+  const PolycrystalMesh      from_41 =
+    read_microstructure_file("four41.msh", 4e-6, 0., 4e-6, 0.5e-6, labels41);
+  std::vector<std::uint64_t> labels22;
+  const PolycrystalMesh      from_22 =
+    read_microstructure_file("four.msh", 4e-6, 0., 4e-6, 0.5e-6, labels22);
+  report("four41.msh", from_41);
+  deallog << "four41.msh: the mesh of four.msh (MSH 2.2), exactly: "
+          << (same(from_41, from_22) && labels41 == labels22 ? "yes" : "NO")
+          << "; labels";
+  for (const auto l : labels41)
+    deallog << ' ' << l;
+  deallog << std::endl;
+
+  const std::string body = names + entities41 + nodes41 + elements41;
+  const std::vector<std::pair<std::string, std::string>> broken41 = {
+    {"v40.msh", "$MeshFormat\n4 0 8\n$EndMeshFormat\n" + body},
+    {"truncated41.msh",
+     format41 + names + entities41 +
+       replaced(nodes41, "10\n3 3 0 0.5 0.5\n", "10\n") + elements41},
+    {"count41.msh",
+     format41 + names + entities41 +
+       replaced(nodes41, "5 10 1 10", "5 11 1 10") + elements41},
+    {"unknown41.msh",
+     format41 + names + entities41 + nodes41 +
+       replaced(elements41, "9 8 5 10", "9 8 5 11")},
+    {"type41.msh",
+     format41 + names + entities41 + nodes41 +
+       replaced(elements41, "2 3 3 1\n5 4 5 8 7", "2 3 16 1\n5 4 5 8 7")},
+    {"untagged41.msh",
+     format41 + names +
+       replaced(entities41, "2 2 0 0 4 2 0 1 12 0", "2 2 0 0 4 2 0 0 0") +
+       nodes41 + elements41},
+    {"two_tags41.msh",
+     format41 + names +
+       replaced(entities41, "3 0 2 0 2 4 0 1 13 0", "3 0 2 0 2 4 0 2 13 15 0") +
+       nodes41 + elements41},
+    {"blocks41.msh",
+     format41 + names + entities41 + nodes41 +
+       replaced(elements41, "6 11 1 102", "5 11 1 102")},
+    {"no_entities41.msh", format41 + names + nodes41 + elements41}};
+  for (const auto &[name, text] : broken41)
+    {
+      write(name, text);
+      std::string what = GrainShearTests::refusal(read(name));
+      // The message without deal.II's frame (source line, condition).
+      const auto from = what.find("Microstructure file '");
+      if (from != std::string::npos)
+        what = what.substr(from, what.find(" ---", from) - from);
+      deallog << name << ": " << what << std::endl;
     }
 }

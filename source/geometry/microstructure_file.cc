@@ -466,14 +466,15 @@ namespace GrainShear
         return line;
       }
 
-      /// The end line of an MSH 4.1 section whose header (line
-      /// @p header_line) announced @p announced items in all its blocks,
-      /// which held @p found.
+      /// The end line of an MSH 4.1 section whose first line (line
+      /// @p header_line) announced @p n_blocks blocks of @p announced items
+      /// in all, which held @p found.
       void
       end_of_section_41(LineReader        &reader,
                         const std::string &section,
                         const std::string &items,
                         const unsigned int header_line,
+                        const long         n_blocks,
                         const long         announced,
                         const long         found)
       {
@@ -481,8 +482,9 @@ namespace GrainShear
         const std::string line = reader.next(end);
         AssertThrow(line == end,
                     ExcMessage(reader.where() + ": '" + line +
-                               "' instead of " + end +
-                               " after the blocks that the line " +
+                               "' instead of " + end + " after the " +
+                               std::to_string(n_blocks) +
+                               " blocks that line " +
                                std::to_string(header_line) +
                                " announces (a count that is too small)."));
         AssertThrow(found == announced,
@@ -573,14 +575,14 @@ namespace GrainShear
             const std::string of_block = " of the " + std::to_string(n) +
                                          " of the " + block + " (line " +
                                          std::to_string(reader.line()) + ")";
-            std::vector<long> tags(n);
+            std::vector<long> tags;
             for (long k = 0; k < n; ++k)
               AssertThrow(parse_exactly(block_line(reader,
                                                    "the tag of node " +
                                                      std::to_string(k + 1) +
                                                      of_block),
-                                        tags[k]) &&
-                            tags[k] > 0,
+                                        tags.emplace_back()) &&
+                            tags.back() > 0,
                           ExcMessage(reader.where() + ": expected the tag of "
                                      "node " + std::to_string(k + 1) +
                                      of_block + ", one positive integer a "
@@ -599,7 +601,8 @@ namespace GrainShear
               }
             found += n;
           }
-        end_of_section_41(reader, "$Nodes", "nodes", header, n_nodes, found);
+        end_of_section_41(reader, "$Nodes", "nodes", header, n_blocks, n_nodes,
+                          found);
       }
 
       /// MSH 4.1 $Elements, after its first line: "numEntityBlocks
@@ -638,16 +641,17 @@ namespace GrainShear
                                    "entityTag elementType "
                                    "numElementsInBlock' (the header of " +
                                    block + ")."));
-                const std::string in_line = reader.where() + ": " + entity_kind[dim] +
-                                        " " + std::to_string(entity) + " (" +
-                                        block + ")";
+            const std::string entity_where = reader.where() + ": " +
+                                        entity_kind[dim] + " " +
+                                        std::to_string(entity) + " (" + block +
+                                        ")";
             AssertThrow(dim == 2 || (type != 2 && type != 3),
-                        ExcMessage(in_line + " holds " +
+                        ExcMessage(entity_where + " holds " +
                                    (type == 2 ? "triangles" :
                                                 "quadrilaterals") +
                                    ", which belong to surfaces only."));
             AssertThrow(dim != 2 || type == 2 || type == 3,
-                        ExcMessage(in_line + " holds elements of type " +
+                        ExcMessage(entity_where + " holds elements of type " +
                                    std::to_string(type) +
                                    "; a grain's surface must hold 3-node "
                                    "triangles (type 2) and 4-node "
@@ -657,16 +661,16 @@ namespace GrainShear
             if (dim == 2)
               {
                 AssertThrow(surfaces != nullptr,
-                            ExcMessage(in_line + ": no $Entities section "
+                            ExcMessage(entity_where + ": no $Entities section "
                                        "before $Elements gives its physical "
                                        "tag (its grain)."));
                 const auto it = surfaces->find(entity);
                 AssertThrow(it != surfaces->end(),
-                            ExcMessage(in_line + " is not in $Entities."));
+                            ExcMessage(entity_where + " is not in $Entities."));
                 const std::vector<long> &p = it->second.physical_tags;
                 AssertThrow(p.size() == 1 && p[0] > 0,
                             ExcMessage(
-                              in_line + ", declared in line " +
+                              entity_where + ", declared in line " +
                               std::to_string(it->second.line) + ", has " +
                               (p.empty()      ? std::string("no physical tag") :
                                p.size() == 1 ? "the physical tag " +
@@ -706,7 +710,7 @@ namespace GrainShear
               }
             found += n;
           }
-        end_of_section_41(reader, "$Elements", "elements", header,
+        end_of_section_41(reader, "$Elements", "elements", header, n_blocks,
                           n_elements, found);
       }
 

@@ -16,13 +16,20 @@ namespace GrainShear
      * generated from Voronoi seeds (Geometry/Polycrystal/Microstructure
      * file; doc/polycrystal.md, "Microstructure files").
      *
-     * MSH format (a name ending in ".msh"): gmsh's MSH 2.2 ASCII (what Neper writes, and gmsh with
-     * `-format msh22`), in µm, in the specimen's own frame: the mesh covers
-     * [0, L] x [0, H] exactly, y = 0 is the specimen's bottom face. Its
-     * triangles (type 2) and quadrilaterals (type 3) carry one physical tag
-     * per grain (the first tag of each element); lines and points are
-     * ignored. The mesh must be conforming and periodic in x: every node on
-     * x = 0 has a node on x = L at the same y.
+     * MSH format (a name ending in ".msh"): gmsh's MSH 2.2 ASCII (what
+     * Neper writes, and gmsh with `-format msh22`) or MSH 4.1 ASCII (gmsh's
+     * default, `-format msh41`), in µm, in the specimen's own frame: the
+     * mesh covers [0, L] x [0, H] exactly, y = 0 is the specimen's bottom
+     * face. Its triangles (type 2) and quadrilaterals (type 3) carry one
+     * physical tag per grain: in MSH 2.2 the first tag of each element, in
+     * MSH 4.1 the physical tag of the element's surface entity ($Entities),
+     * of which a surface with elements must have exactly one. Lines and
+     * points are ignored (MSH 2.2: every other element type; MSH 4.1: the
+     * element blocks of points, curves and volumes, while a surface's block
+     * of another element type is refused). Both versions give the same
+     * mesh for the same nodes and elements in the same order. The mesh
+     * must be conforming and periodic in x: every node on x = 0 has a node
+     * on x = L at the same y.
      *
      * Each triangle is split into three quads and each quadrilateral into
      * four, by the centroid and the edge midpoints, as the split-triangles
@@ -47,9 +54,13 @@ namespace GrainShear
      * the pixel edges (a staircase; no smoothing).
      *
      * Throws with the file name and the line, or the grain and the
-     * position, for: a file that cannot be read, another MSH version, a
-     * malformed or missing section, an element without a physical tag or
-     * with an unknown node, a node outside [0, L] x [0, H], a mesh whose
+     * position, for: a file that cannot be read, a binary MSH file or
+     * another MSH version (4.0 included), a malformed or missing section
+     * (in MSH 4.1 also a truncated block, a count that does not match the
+     * blocks, a surface of elements without exactly one physical tag or
+     * with elements that are neither triangles nor quadrilaterals, a
+     * partitioned mesh), an element without a physical tag or with an
+     * unknown node, a node outside [0, L] x [0, H], a mesh whose
      * area differs from L H (holes or overlaps), an element edge used by
      * more than two elements, a boundary edge inside the specimen, and a
      * node on x = 0 without a partner on x = L.

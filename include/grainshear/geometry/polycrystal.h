@@ -68,7 +68,8 @@ namespace GrainShear
       /// "split grains": each piece split at its centroid into one quad per
       /// corner, then refined uniformly until no cell exceeds h.
       std::string mesh_algorithm = "split triangles";
-      /// Optional microstructure file (MSH 2.2, microstructure_file.h);
+      /// Optional microstructure file (MSH 2.2 or 4.1, or a labelled
+      /// image; microstructure_file.h);
       /// empty: Voronoi grains from the seeds.
       std::string microstructure_file = "";
 
