@@ -351,10 +351,13 @@ main(int argc, char **argv)
     {
       write(name, text);
       std::string what = GrainShearTests::refusal(read(name));
-      // The message without deal.II's frame (source line, condition).
+      // The message without deal.II's frame (source line, condition,
+      // stack trace).
       const auto from = what.find("Microstructure file '");
       if (from != std::string::npos)
-        what = what.substr(from, what.find(" ---", from) - from);
+        what = what.substr(from, std::min(what.find(" Stacktrace", from),
+                                          what.find(" ---", from)) -
+                                   from);
       deallog << name << ": " << what << std::endl;
     }
 }
