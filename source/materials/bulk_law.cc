@@ -15,7 +15,7 @@ namespace GrainShear
           const unsigned int nv  = law.n_state_variables();
           Tensor<2, 2>   F[n_q], P[n_q];
           double         T[n_q], sigma_zz[n_q], W[n_q], Wp[n_q], ep[n_q],
-            ep_rate[n_q];
+            ep_rate[n_q], dWdT[n_q];
           for (unsigned int q = 0; q < n_q; ++q)
             {
               for (unsigned int c = 0; c < 4; ++c)
@@ -34,6 +34,7 @@ namespace GrainShear
           point_out.plastic_work_rate     = ArrayView<double>(Wp, n_q);
           point_out.plastic_strain        = ArrayView<double>(ep, n_q);
           point_out.plastic_strain_rate   = ArrayView<double>(ep_rate, n_q);
+          point_out.temperature_derivative = ArrayView<double>(dWdT, n_q);
           n_failed += law.update(
             point_in,
             ArrayView<const double>(in.old_state[l], nv == 0 ? 0 : n_q * nv),
@@ -48,6 +49,7 @@ namespace GrainShear
               out.plastic_work_rate[q][l]     = Wp[q];
               out.plastic_strain[q][l]        = ep[q];
               out.plastic_strain_rate[q][l]   = ep_rate[q];
+              out.temperature_derivative[q][l] = dWdT[q];
             }
         }
       return n_failed;

@@ -128,6 +128,29 @@ namespace GrainShear
       return out;
     }
 
+    ThermalEigenstress
+    rotated_thermal_eigenstress(const VoigtStiffness        &crystal,
+                                const dealii::Tensor<2, 3>  &R,
+                                const std::array<double, 3> &residual,
+                                const std::array<double, 3> &alpha,
+                                const double                 reference_temperature)
+    {
+      ThermalEigenstress out;
+      out.residual   = rotated_eigenstress(crystal, R, residual);
+      out.per_kelvin = rotated_eigenstress(crystal, R, alpha);
+      std::array<double, 3> sum;
+      for (unsigned int a = 0; a < 3; ++a)
+        sum[a] = residual[a] + alpha[a];
+      // ½ (ε + α):𝒞:(ε + α) = ψ(ε) + ε:𝒞:α + ψ(α).
+      out.c1 = 2. * out.per_kelvin.energy_density;
+      out.c0 = rotated_eigenstress(crystal, R, sum).energy_density -
+               out.residual.energy_density - out.per_kelvin.energy_density;
+      out.per_kelvin.energy_density = 0.;
+      out.reference_temperature     = reference_temperature;
+      out.expands = alpha[0] != 0. || alpha[1] != 0. || alpha[2] != 0.;
+      return out;
+    }
+
     std::array<double, 2>
     in_plane_wave_speeds(const PlaneStrainStiffness &D,
                          const double                rho,

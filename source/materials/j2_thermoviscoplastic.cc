@@ -69,6 +69,9 @@ namespace GrainShear
         constexpr unsigned int nv  = sizeof(State) / sizeof(double);
         constexpr unsigned int n_q = LaneInput::n_q;
         const double           lambda = law.lambda, mu = law.mu;
+        const double           three_K = 3. * lambda + 2. * mu;
+        const double           alpha   = law.parameters.thermal_expansion;
+        const bool             expands = alpha != 0. && in.has_temperature;
         // The new history starts as the old one (the elastic points keep
         // it); update_point() overwrites that of the points that yield.
         for (unsigned int l = 0; l < Lanes::width; ++l)
@@ -131,8 +134,12 @@ namespace GrainShear
                      (Double(in.time_step) > Double(0.)));
 
             // The elastic response (J2Thermoviscoplastic::stress()).
+            const Double theta =
+              expands ?
+                alpha * (T - law.parameters.expansion_reference_temperature) :
+                Double(0.);
             const Double trH  = H00 + H11 + H_zz;
-            const Double p    = lambda * trH;
+            const Double p    = lambda * trH - three_K * theta;
             const Double T00  = p + 2. * mu * H00;
             const Double T11  = p + 2. * mu * H11;
             const Double T01  = 2. * mu * H01;
@@ -152,8 +159,11 @@ namespace GrainShear
             Lanes::store(Tzz / J, out.sigma_zz[q]);
             Lanes::store(mu * (H00 * H00 + H11 * H11 + 2. * H01 * H01 +
                                H_zz * H_zz) +
-                           0.5 * lambda * trH * trH,
+                           0.5 * lambda * trH * trH -
+                           three_K * theta * (trH - 1.5 * theta),
                          out.stored_energy_density[q]);
+            Lanes::store(-three_K * alpha * (trH - 3. * theta),
+                         out.temperature_derivative[q]);
             Lanes::store(Double(0.), out.plastic_work_rate[q]);
             Lanes::store(ep, out.plastic_strain[q]);
             Lanes::store(Double(0.), out.plastic_strain_rate[q]);
@@ -183,6 +193,8 @@ namespace GrainShear
                   out.plastic_work_rate[q][l]     = point_out.plastic_work_rate;
                   out.plastic_strain[q][l]        = now.plastic_strain;
                   out.plastic_strain_rate[q][l]   = point_out.plastic_strain_rate;
+                  out.temperature_derivative[q][l] =
+                    point_out.temperature_derivative;
                 }
           }
         return n_failed;
@@ -341,9 +353,12 @@ namespace GrainShear
       for (unsigned int q = 0; q < n; ++q)
         {
           point_in.deformation_gradient = in.deformation_gradient[q];
-          point_in.temperature          = has_temperature ?
-                                            in.temperature[q] :
-                                            parameters.reference_temperature;
+          // Without a temperature field: T0 of Eq. 5, and no thermal strain.
+          point_in.temperature = has_temperature ?
+                                   in.temperature[q] :
+                                   (parameters.thermal_expansion == 0. ?
+                                      parameters.reference_temperature :
+                                      parameters.expansion_reference_temperature);
           State old;
           std::memcpy(&old, old_state.data() + q * nv, sizeof(State));
           State      now;
@@ -361,6 +376,8 @@ namespace GrainShear
             out.plastic_strain[q] = now.plastic_strain;
           if (out.plastic_strain_rate.size() != 0)
             out.plastic_strain_rate[q] = point_out.plastic_strain_rate;
+          if (out.temperature_derivative.size() != 0)
+            out.temperature_derivative[q] = point_out.temperature_derivative;
         }
       return n_failed;
     }

@@ -107,6 +107,13 @@ namespace GrainShear
                         thermal_conductivity,
                         "k of the steel (W/m/K), Table 3.",
                         Patterns::Double(0.));
+      prm.add_parameter(
+        "Thermal expansion",
+        thermal_expansion,
+        "Linear thermal expansion of the steel (1e-6/K), used with "
+        "Physics/Heat/Thermal expansion = true; the default is that of "
+        "AISI 4340 near room temperature (ASM Handbook, vol. 1).",
+        Patterns::Double(-100., 100.));
       prm.leave_subsection();
       prm.leave_subsection();
     }
@@ -370,8 +377,9 @@ namespace GrainShear
       }
     } // namespace
 
-    LawTable::LawTable(const SteelParameters   &steel,
-                       const CeramicParameters &ceramic)
+    LawTable::LawTable(const SteelParameters        &steel,
+                       const CeramicParameters      &ceramic,
+                       const std::optional<double> &expansion_from)
       : ceramic(ceramic)
       , crystal_stiffness(
           transversely_isotropic_stiffness(1e9 * ceramic.C11_GPa,
@@ -389,7 +397,11 @@ namespace GrainShear
                         0.}
       , steel_kinematics(steel.kinematics == "full" ? Kinematics::full :
                                                       Kinematics::f_bar)
+      , expansion_from(expansion_from)
     {
+      const double steel_alpha =
+        expansion_from ? 1e-6 * steel.thermal_expansion : 0.;
+      const double T_alpha = expansion_from.value_or(293.);
       check_ceramic(ceramic);
       if (ceramic.model == "anisotropic" && ceramic.orientation == "file")
         orientation_of_label = read_orientation_file(ceramic.orientation_file);
@@ -411,6 +423,8 @@ namespace GrainShear
           p.taylor_quinney_coefficient    = steel.taylor_quinney_coefficient;
           p.specific_heat                 = steel.specific_heat;
           p.thermal_conductivity          = steel.thermal_conductivity;
+          p.thermal_expansion               = steel_alpha;
+          p.expansion_reference_temperature = T_alpha;
           laws.emplace_back(std::make_unique<J2Thermoviscoplastic>(p));
         }
       else
@@ -419,6 +433,8 @@ namespace GrainShear
           s.youngs_modulus = 1e9 * steel.youngs_modulus_GPa;
           s.poisson_ratio  = steel.poisson_ratio;
           s.density        = steel.density;
+          s.thermal_expansion               = steel_alpha;
+          s.expansion_reference_temperature = T_alpha;
           laws.emplace_back(std::make_unique<IsotropicHencky>(s));
         }
       orientations.emplace_back();
@@ -432,6 +448,14 @@ namespace GrainShear
           c.youngs_modulus = 1e9 * ceramic.youngs_modulus_GPa;
           c.poisson_ratio  = ceramic.poisson_ratio;
           c.density        = ceramic.density;
+          // The mean of the crystal's expansions.
+          c.thermal_expansion =
+            expansion_from ? 1e-6 *
+                               (2. * ceramic.thermal_expansion_a +
+                                ceramic.thermal_expansion_c) /
+                               3. :
+                             0.;
+          c.expansion_reference_temperature = T_alpha;
           laws.emplace_back(std::make_unique<IsotropicHencky>(c));
           orientations.emplace_back();
           stiffness_of_law.push_back(rotated_plane_strain_stiffness(
@@ -483,19 +507,20 @@ namespace GrainShear
           const double alpha_a = 1e-6 * ceramic.thermal_expansion_a;
           const double alpha_c = 1e-6 * ceramic.thermal_expansion_c;
           const double alpha_mean = (2. * alpha_a + alpha_c) / 3.;
-          const PlaneStrainEigenstress eigenstress =
-            (residual_cooling == 0.) ?
-              PlaneStrainEigenstress() :
-              rotated_eigenstress(crystal_stiffness,
-                                  o.rotation,
-                                  {{(alpha_a - alpha_mean) * residual_cooling,
-                                    (alpha_a - alpha_mean) * residual_cooling,
-                                    (alpha_c - alpha_mean) * residual_cooling}});
+          const double                 run  = expansion_from ? 1. : 0.;
+          const ThermalEigenstress thermal = rotated_thermal_eigenstress(
+            crystal_stiffness,
+            o.rotation,
+            {{(alpha_a - alpha_mean) * residual_cooling,
+              (alpha_a - alpha_mean) * residual_cooling,
+              (alpha_c - alpha_mean) * residual_cooling}},
+            {{run * alpha_a, run * alpha_a, run * alpha_c}},
+            expansion_from.value_or(293.));
           stiffness_of_law.push_back(
             rotated_plane_strain_stiffness(crystal_stiffness, o.rotation));
-          eigenstress_of_law.push_back(eigenstress);
+          eigenstress_of_law.push_back(thermal.residual);
           laws.emplace_back(std::make_unique<AnisotropicHencky>(
-            stiffness_of_law.back(), ceramic.density, eigenstress));
+            stiffness_of_law.back(), ceramic.density, thermal));
           orientations.push_back(o);
         }
       return law_of_grain[grain];

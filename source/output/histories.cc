@@ -65,7 +65,8 @@ namespace GrainShear
               "cells_target",
               "cells_specimen",
               "cells_flyer",
-              "remeshing_energy_J_per_m"};
+              "remeshing_energy_J_per_m",
+              "thermal_expansion_work_J_per_m"};
     }
 
     std::vector<double>
@@ -124,7 +125,8 @@ namespace GrainShear
               double(r.n_cells[0]),
               double(r.n_cells[1]),
               double(r.n_cells[2]),
-              r.remeshing_energy};
+              r.remeshing_energy,
+              r.thermal_expansion_work};
     }
 
     HistoryWriter::HistoryWriter(const std::string &filename,

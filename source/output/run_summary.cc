@@ -87,6 +87,9 @@ namespace GrainShear
             << "target cells, final = " << last.n_cells[0] << '\n'
             << "remeshing energy, final (% E0) = "
             << clean(last.remeshing_energy) << '\n';
+      if (last.thermal_expansion_work != 0.)
+        out << "thermal expansion work, final (% E0) = "
+            << clean(last.thermal_expansion_work) << '\n';
       for (const auto &[name, value] : facts.more)
         out << name << " = " << value << '\n';
     }

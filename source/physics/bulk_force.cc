@@ -323,6 +323,7 @@ namespace GrainShear
       P_batch.resize(n_batch);
       sigma_zz_batch.resize(n_batch);
       energy_batch.resize(n_batch);
+      temperature_derivative_batch.resize(n_batch);
       temperature_batch.resize(n_batch);
       alpha_batch.resize(n_batch);
       F0_batch.resize(chunk_cells);
@@ -395,6 +396,11 @@ namespace GrainShear
               temperature_dofs.index(cell_of_kernel[k], a);
           heating_fraction[k] = laws->thermal(law_of_kernel[k]).taylor_quinney;
         }
+      bool expands = false;
+      for (unsigned int i = 0; i < laws->n_laws(); ++i)
+        expands = expands || laws->law(i).has_thermal_strain();
+      point_temperature.assign(expands ? n_q * n_cells : 0,
+                               std::numeric_limits<double>::quiet_NaN());
       // Q1 shape values at the 2x2 Gauss points: the same on every cell.
       const QGauss<2> quadrature(2);
       for (unsigned int q = 0; q < n_q; ++q)
@@ -413,6 +419,7 @@ namespace GrainShear
     {
       const unsigned int begin = (cells == Cells::boundary) ? n_interior : 0;
       const unsigned int end   = (cells == Cells::interior) ? n_interior : n_cells;
+      last_temperature = temperature;
       return kernel == Kernel::batched ?
                add_internal_forces_batched(u, f, dt, temperature, heat_power,
                                            begin, end) :
@@ -496,6 +503,10 @@ namespace GrainShear
                 ArrayView<double>(plastic_strain.data() + p0, n_p);
               out.plastic_strain_rate =
                 ArrayView<double>(plastic_strain_rate.data() + p0, n_p);
+              const bool book = coupled && law.has_thermal_strain();
+              if (book)
+                out.temperature_derivative =
+                  ArrayView<double>(temperature_derivative_batch.data(), n_p);
               const unsigned int n_failed =
                 law.update(in,
                            ArrayView<const double>(state_old.data() + s0,
@@ -536,6 +547,14 @@ namespace GrainShear
                     {
                       sums.stored_energy += W[q] * jw[q];
                       sums.plastic_power += Wp[q] * jw[q];
+                      if (book)
+                        book_thermal_strain(
+                          k,
+                          q,
+                          temperature_batch[(k - first) * n_q + q],
+                          temperature_derivative_batch[(k - first) * n_q + q],
+                          dt,
+                          sums);
                       const double P00 = P[q][0][0] * jw[q],
                                    P01 = P[q][0][1] * jw[q],
                                    P10 = P[q][1][0] * jw[q],
@@ -695,6 +714,14 @@ namespace GrainShear
                   const std::size_t  p0 = std::size_t(k) * n_q;
                   sums.stored_energy += energy[l];
                   sums.plastic_power += plastic_power[l];
+                  if (coupled && in.law[l]->has_thermal_strain())
+                    for (unsigned int q = 0; q < n_q; ++q)
+                      book_thermal_strain(k,
+                                          q,
+                                          in.temperature[q][l],
+                                          out.temperature_derivative[q][l],
+                                          dt,
+                                          sums);
                   for (unsigned int q = 0; q < n_q; ++q)
                     {
                       plastic_strain[p0 + q]      = out.plastic_strain[q][l];
@@ -788,6 +815,21 @@ namespace GrainShear
         std::size_t(k - block->begin) * n_q * block->n_state;
       Materials::BulkInput in;
       in.deformation_gradient = ArrayView<const Tensor<2, 2>>(F, n_q);
+      // The thermal strains need T (the last evaluation's field).
+      double T[n_q];
+      if (last_temperature != nullptr && !temperature_indices.empty() &&
+          law.has_thermal_strain())
+        {
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              T[q] = 0;
+              for (unsigned int a = 0; a < 4; ++a)
+                T[q] += shape_at_points[q][a] *
+                        last_temperature->local_element(
+                          temperature_indices[4 * k + a]);
+            }
+          in.temperature = ArrayView<const double>(T, n_q);
+        }
       Materials::BulkOutput out;
       out.first_piola           = ArrayView<Tensor<2, 2>>(P, n_q);
       out.sigma_zz              = ArrayView<double>(sigma_zz, n_q);

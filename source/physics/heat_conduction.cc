@@ -27,6 +27,17 @@ namespace GrainShear
                         initial_temperature,
                         "Temperature of every body at t = 0 (K).",
                         Patterns::Double(0.));
+      prm.add_parameter(
+        "Thermal expansion",
+        thermal_expansion,
+        "Thermal strains alpha (T - T0) in the laws, T0 the Initial "
+        "temperature: the grains' anisotropic alpha (Materials/Ceramic/"
+        "Thermal expansion a, c), the steel's (Materials/Steel/Thermal "
+        "expansion). The work the heating does through them is booked in "
+        "the energy balance (histories: thermal_expansion_work_J_per_m). "
+        "The paper's laws have no thermal strain: false by default "
+        "(doc/residual_stress.md).",
+        Patterns::Bool());
       prm.leave_subsection();
       prm.leave_subsection();
     }

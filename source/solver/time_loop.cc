@@ -38,7 +38,11 @@ namespace GrainShear
       , triangulation(comm)
       , dofs(triangulation, 2)
       , temperature_dofs(triangulation, 1)
-      , laws(run.steel, run.ceramic)
+      , laws(run.steel,
+             run.ceramic,
+             run.heat.thermal_expansion ?
+               std::optional<double>(run.heat.initial_temperature) :
+               std::nullopt)
     {}
 
     void
@@ -312,6 +316,7 @@ namespace GrainShear
       step          = 0;
       boundary_work = 0;
       plastic_work  = 0;
+      thermal_expansion_work = 0;
       compute_internal_forces(0.);
       // Facets cracked in the cooling pre-step come in failed with their
       // G_IC booked by the law: energy of the cooling, not of this run.
@@ -603,6 +608,7 @@ namespace GrainShear
           u, f, dt, &temperature, &heat_power, Cells::boundary);
         sums.stored_energy += boundary.stored_energy;
         sums.plastic_power += boundary.plastic_power;
+        sums.thermal_expansion_work += boundary.thermal_expansion_work;
         if (sums.n_failed == 0)
           sums.failed_cell = boundary.failed_cell;
         sums.n_failed += boundary.n_failed;
@@ -616,6 +622,7 @@ namespace GrainShear
         }
       stored_energy = sums.stored_energy;
       plastic_power = sums.plastic_power;
+      thermal_expansion_work += sums.thermal_expansion_work;
       const unsigned int n_failed = Utilities::MPI::sum(sums.n_failed, comm);
       if (n_failed > 0)
         {
@@ -792,6 +799,7 @@ namespace GrainShear
         stored,
         boundary,
         plastic,
+        thermal_expansion,
         heat_content,
         force_x,
         force_y,
@@ -824,6 +832,7 @@ namespace GrainShear
       local[half_kick] = half_kick_energy;
       local[boundary] = boundary_work;
       local[plastic]  = plastic_work;
+      local[thermal_expansion] = thermal_expansion_work;
       local[heat_content] =
         heat.heat_content(temperature, run_parameters.heat.initial_temperature);
       u.update_ghost_values();
@@ -881,6 +890,7 @@ namespace GrainShear
       row.stored_energy             = global[stored];
       row.boundary_work             = global[boundary];
       row.plastic_work              = global[plastic];
+      row.thermal_expansion_work    = global[thermal_expansion];
       row.heat_content              = global[heat_content];
       row.interface_shear_traction  = global[force_x] / L;
       row.interface_normal_traction = -global[force_y] / L;
@@ -933,7 +943,7 @@ namespace GrainShear
         row.plastic_work + row.cohesive_dissipated_energy +
         row.grain_boundary_friction_work + row.contact_loss +
         row.crack_contact_loss - initial_energy - row.boundary_work -
-        remeshing_energy;
+        row.thermal_expansion_work - remeshing_energy;
       row.remeshing_energy = remeshing_energy;
       for (unsigned int b = 0; b < 3; ++b)
         {
@@ -1397,6 +1407,7 @@ namespace GrainShear
       solver.put_sum("boundary work", boundary_work);
       solver.put_sum("boundary power", boundary_power);
       solver.put_sum("plastic work", plastic_work);
+      solver.put_sum("thermal expansion work", thermal_expansion_work);
       solver.put_sum("plastic power", plastic_power);
       solver.put_sum("stored energy", stored_energy);
       solver.put_sum("half-kick energy", half_kick_energy);
@@ -1507,6 +1518,7 @@ namespace GrainShear
       boundary_work  = solver.get_sum("boundary work");
       boundary_power = solver.get_sum("boundary power");
       plastic_work   = solver.get_sum("plastic work");
+      thermal_expansion_work = solver.get_sum("thermal expansion work");
       plastic_power  = solver.get_sum("plastic power");
       stored_energy  = solver.get_sum("stored energy");
       half_kick_energy = solver.get_sum("half-kick energy");

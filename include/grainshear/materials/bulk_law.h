@@ -49,6 +49,10 @@ namespace GrainShear
       /// update, and its rate ε̇^p (1/s) over the step; zero for elastic laws.
       ArrayView<double> plastic_strain;
       ArrayView<double> plastic_strain_rate;
+      /// Optional (may be empty): ∂W/∂T at fixed F (J/m^3/K), nonzero only
+      /// with thermal expansion; the solver books ∂W/∂T ΔT as the work of
+      /// thermal expansion.
+      ArrayView<double> temperature_derivative;
     };
 
     class BulkLaw;
@@ -95,6 +99,8 @@ namespace GrainShear
       alignas(64) double plastic_work_rate[n_q][width];
       alignas(64) double plastic_strain[n_q][width];
       alignas(64) double plastic_strain_rate[n_q][width];
+      /// ∂W/∂T at fixed F (J/m^3/K), as BulkOutput::temperature_derivative.
+      alignas(64) double temperature_derivative[n_q][width];
     };
 
     /**
@@ -120,6 +126,14 @@ namespace GrainShear
       /// Largest in-plane elastic wave speed (m/s), for the stable Δt.
       virtual double
       max_wave_speed() const = 0;
+
+      /// Whether the law's stress depends on the temperature through a
+      /// thermal strain (then the solver books the work ∂W/∂T ΔT).
+      virtual bool
+      has_thermal_strain() const
+      {
+        return false;
+      }
 
       /// Number of history doubles per material point (0 for elastic laws).
       virtual unsigned int

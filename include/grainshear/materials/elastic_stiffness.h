@@ -71,6 +71,40 @@ namespace GrainShear
                         const dealii::Tensor<2, 3>  &R,
                         const std::array<double, 3> &crystal_eigenstrain);
 
+    /**
+     * The eigenstress of a grain as a function of its temperature T: the
+     * residual eigenstrain of the cooling pre-step plus the thermal
+     * expansion α (T − T0) of the run, ε*(Θ) = ε_res + α Θ, Θ = T − T0:
+     *   s*(Θ) = s_res + β Θ (β = 𝒞 : α),
+     *   ψ*(Θ) = ½ ε* : 𝒞 : ε* = ψ_res + c0 Θ + ½ c1 Θ².
+     */
+    struct ThermalEigenstress
+    {
+      PlaneStrainEigenstress residual;   ///< s_res, ψ_res
+      PlaneStrainEigenstress per_kelvin; ///< β (in plane, zz) (Pa/K)
+      double c0 = 0.; ///< α : 𝒞 : ε_res (Pa/K)
+      double c1 = 0.; ///< α : 𝒞 : α (Pa/K²)
+      double reference_temperature = 0.; ///< T0 (K)
+      bool   expands = false;            ///< α ≠ 0
+
+      /// Θ = T − T0, or 0 for a grain without thermal expansion.
+      double
+      theta(const double temperature) const
+      {
+        return expands ? temperature - reference_temperature : 0.;
+      }
+    };
+
+    /// ThermalEigenstress of a crystal with the normal eigenstrain
+    /// @p residual and the expansion @p alpha (crystal frame, 1/K) from
+    /// @p reference_temperature, rotated by @p R.
+    ThermalEigenstress
+    rotated_thermal_eigenstress(const VoigtStiffness        &crystal,
+                                const dealii::Tensor<2, 3>  &R,
+                                const std::array<double, 3> &residual,
+                                const std::array<double, 3> &alpha,
+                                const double                 reference_temperature);
+
     /// Rotate @p crystal by @p R (C'_ijkl = R_ia R_jb R_kc R_ld C_abcd),
     /// reduce.
     PlaneStrainStiffness

@@ -14,6 +14,12 @@ namespace GrainShear
      * reference frame is T = λ (tr H) I + 2μ H (the rotated Kirchhoff stress)
      * and, because T and C are coaxial, S = C⁻¹ T and P = F S. This is the
      * elastic part of the steel of Sec. 2.2 and the isotropic specimen option.
+     *
+     * Thermal expansion (Physics/Heat/Thermal expansion): the isotropic
+     * eigenstrain θ I, θ = α (T − T0), in 3D (ε_zz = 0 holds it out of
+     * plane): T = λ tr(H − θ I) I + 2μ (H − θ I) = λ (tr H) I + 2μ H − 3K θ I,
+     * W = μ H:H + ½ λ (tr H)² − 3K θ (tr H − 3θ/2), ∂W/∂T = −3K α (tr H − 3θ),
+     * 3K = 3λ + 2μ.
      */
     class IsotropicHencky : public BulkLaw
     {
@@ -23,12 +29,20 @@ namespace GrainShear
         double youngs_modulus = 214.3e9; ///< E (Pa), Table 2
         double poisson_ratio  = 0.299;   ///< ν, Table 2
         double density        = 7861.;   ///< ρ (kg/m^3), Table 2
+        double thermal_expansion = 0.;     ///< α (1/K); 0: none
+        double expansion_reference_temperature = 293.; ///< T0 of α (K)
       };
 
       explicit IsotropicHencky(const Parameters &parameters);
 
       std::string
       description() const override;
+
+      bool
+      has_thermal_strain() const override
+      {
+        return parameters.thermal_expansion != 0.;
+      }
       double
       density() const override
       {
@@ -52,17 +66,29 @@ namespace GrainShear
       unsigned int
       update_lanes(const LaneInput &in, LaneOutput &out) const override;
 
-      /// The point law: stress and stored energy for one F.
+      /// θ = α (T − T0) at temperature @p T.
+      double
+      theta(const double T) const
+      {
+        return parameters.thermal_expansion *
+               (T - parameters.expansion_reference_temperature);
+      }
+
+      /// The point law: stress and stored energy for one F at the thermal
+      /// strain @p theta (theta(T)), and if asked ∂W/∂T.
       inline void
       stress(const Tensor<2, 2> &F,
              Tensor<2, 2>       &P,
              double             &sigma_zz,
-             double             &energy_density) const
+             double             &energy_density,
+             const double        theta                  = 0.,
+             double             *temperature_derivative = nullptr) const
       {
         const Tensor<2, 2> C    = right_cauchy_green(F);
         const Tensor<2, 2> H    = hencky_strain(C);
         const double       trH  = H[0][0] + H[1][1];
-        const double       p    = lambda * trH;
+        const double       three_K = 3. * lambda + 2. * mu;
+        const double       p    = lambda * trH - three_K * theta;
         const double       T00  = p + 2. * mu * H[0][0];
         const double       T11  = p + 2. * mu * H[1][1];
         const double       T01  = 2. * mu * H[0][1];
@@ -79,7 +105,11 @@ namespace GrainShear
         sigma_zz         = p / std::sqrt(detC); // τ_zz / J
         energy_density   = mu * (H[0][0] * H[0][0] + H[1][1] * H[1][1] +
                                2. * H[0][1] * H[0][1]) +
-                         0.5 * lambda * trH * trH;
+                         0.5 * lambda * trH * trH -
+                         three_K * theta * (trH - 1.5 * theta);
+        if (temperature_derivative)
+          *temperature_derivative = -three_K * parameters.thermal_expansion *
+                                    (trH - 3. * theta);
       }
 
       const Parameters parameters;

@@ -385,6 +385,12 @@ namespace GrainShear
          * reaching the limit is reported as a failed point.
          */
         unsigned int max_iterations = 100;
+        /// Thermal expansion α (1/K) from expansion_reference_temperature
+        /// (Physics/Heat/Thermal expansion): the isotropic eigenstrain
+        /// θ = α (T − T_θ) shifts the Mandel stress by −3K θ I and leaves
+        /// its deviator, hence the flow, unchanged. 0: none.
+        double thermal_expansion               = 0.;
+        double expansion_reference_temperature = 293.; ///< T_θ (K)
       };
 
       /**
@@ -422,7 +428,18 @@ namespace GrainShear
         double       flow_stress           = 0.; ///< s(ε^p_{n+1}, T) (Pa)
         double       plastic_strain_rate   = 0.; ///< ε̇^p = Δε^p/Δt (1/s)
         unsigned int iterations            = 0;  ///< local Newton iterations
+        double       temperature_derivative = 0.; ///< ∂W/∂T (J/m^3/K)
       };
+
+      /// θ = α (T − T_θ) at temperature @p T.
+      double
+      thermal_strain(const double T) const
+      {
+        return parameters.thermal_expansion == 0. ?
+                 0. :
+                 parameters.thermal_expansion *
+                   (T - parameters.expansion_reference_temperature);
+      }
 
       /// Checks the parameters (AssertThrow) and precomputes λ, μ, 1/α_r and
       /// 1/β.
@@ -430,6 +447,12 @@ namespace GrainShear
 
       std::string
       description() const override;
+
+      bool
+      has_thermal_strain() const override
+      {
+        return parameters.thermal_expansion != 0.;
+      }
 
       double
       density() const override
@@ -570,7 +593,7 @@ namespace GrainShear
                               unsigned int &iterations) const;
 
       /// Stress and energy from F^e = F F^p⁻¹, F^p⁻¹, C^e, H̄ (in-plane +
-      /// zz) and J = det F.
+      /// zz), J = det F and the thermal strain θ.
       DEAL_II_ALWAYS_INLINE inline void
       stress(const Tensor<2, 2> &Fe,
              const Tensor<2, 2> &Fp_inv,
@@ -578,6 +601,7 @@ namespace GrainShear
              const Tensor<2, 2> &H,
              const double        H_zz,
              const double        J,
+             const double        theta,
              PointOutput        &out) const;
     };
 
@@ -590,11 +614,14 @@ namespace GrainShear
                                  const Tensor<2, 2> &H,
                                  const double        H_zz,
                                  const double        J,
+                                 const double        theta,
                                  PointOutput        &out) const
     {
-      // Mandel stress M̄ = λ (tr H̄) I + 2μ H̄ (3x3, block diagonal).
-      const double trH = H[0][0] + H[1][1] + H_zz;
-      const double p   = lambda * trH;
+      // Mandel stress M̄ = λ (tr H̄) I + 2μ H̄ − 3K θ I (3x3, block
+      // diagonal).
+      const double trH     = H[0][0] + H[1][1] + H_zz;
+      const double three_K = 3. * lambda + 2. * mu;
+      const double p       = lambda * trH - three_K * theta;
       const double T00 = p + 2. * mu * H[0][0];
       const double T11 = p + 2. * mu * H[1][1];
       const double T01 = 2. * mu * H[0][1];
@@ -620,7 +647,10 @@ namespace GrainShear
       out.sigma_zz              = Tzz / J;
       out.stored_energy_density = mu * (H[0][0] * H[0][0] + H[1][1] * H[1][1] +
                                         2. * H[0][1] * H[0][1] + H_zz * H_zz) +
-                                  0.5 * lambda * trH * trH;
+                                  0.5 * lambda * trH * trH -
+                                  three_K * theta * (trH - 1.5 * theta);
+      out.temperature_derivative =
+        -three_K * parameters.thermal_expansion * (trH - 3. * theta);
     }
 
 
@@ -884,7 +914,7 @@ namespace GrainShear
             }
         }
 
-      stress(Fe, Fp_inv, Ce, H, H_zz, J, out);
+      stress(Fe, Fp_inv, Ce, H, H_zz, J, thermal_strain(T), out);
       return ok;
     }
   } // namespace Materials

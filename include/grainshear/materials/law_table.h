@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,8 @@ namespace GrainShear
       double taylor_quinney_coefficient    = 0.9;   ///< δ, Table 3
       double specific_heat                 = 477.;  ///< c (J/kg/K), Table 3
       double thermal_conductivity          = 38.;   ///< k (W/m/K), Table 3
+      /// α (1e-6/K), AISI 4340 near room temperature
+      double thermal_expansion             = 12.3;
 
       void
       declare(dealii::ParameterHandler &prm);
@@ -138,7 +141,12 @@ namespace GrainShear
     class LawTable
     {
     public:
-      LawTable(const SteelParameters &steel, const CeramicParameters &ceramic);
+      /// @p expansion_from: with a value, the laws carry the thermal strain
+      /// α (T − T0) from that temperature T0 (Physics/Heat/Thermal
+      /// expansion); without, none.
+      LawTable(const SteelParameters        &steel,
+               const CeramicParameters      &ceramic,
+               const std::optional<double> &expansion_from = {});
 
       /// Index of the law of a cell (in the specimen or not) of grain @p grain.
       unsigned int
@@ -220,6 +228,8 @@ namespace GrainShear
       std::vector<PlaneStrainEigenstress>   eigenstress_of_law;
       /// ΔT of set_residual_cooling() (K); 0: no residual eigenstrain.
       double residual_cooling = 0.;
+      /// T0 of the thermal strains of the run, if they are on.
+      const std::optional<double> expansion_from;
       std::vector<GrainOrientation>         orientations;
       /// Orientation = file: the file's orientations, and each grain's label.
       std::map<std::uint64_t, GrainOrientation> orientation_of_label;

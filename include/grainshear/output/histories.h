@@ -79,8 +79,8 @@ namespace GrainShear
       /// Physics/Contact/Penetration stop × the polycrystal element size.
       double crack_face_depth = 0;
       /// E_kin − E_half-kick + E_stored + ψ_coh + W_plastic + D_coh +
-      /// W_friction + L_contact + L_crack − E_0 − W_boundary − E_remeshing
-      /// (J/m), E_0 with its own half-kick term.
+      /// W_friction + L_contact + L_crack − E_0 − W_boundary − W_thermal −
+      /// E_remeshing (J/m), E_0 with its own half-kick term.
       double energy_balance_error = 0;
       /// Per body (target, specimen, flyer): largest nodal temperature (K)
       /// and largest equivalent plastic strain rate at a point (1/s).
@@ -102,6 +102,10 @@ namespace GrainShear
       /// so far (J/m): what the transfers of the fields between meshes add;
       /// the energy balance error leaves it out.
       double remeshing_energy = 0;
+      /// ∫∫ ∂W/∂T Ṫ dV dt (J/m): the energy the heating put into the
+      /// stored energy through the thermal strains (Physics/Heat/Thermal
+      /// expansion; 0 without).
+      double thermal_expansion_work = 0;
     };
 
     /// Column names of histories.csv, units in the names.

@@ -8,6 +8,7 @@
 #include <grainshear/physics/state_records.h>
 #include <grainshear/physics/f_bar.h>
 
+#include <cmath>
 #include <vector>
 
 namespace GrainShear
@@ -103,6 +104,10 @@ namespace GrainShear
       {
         double       stored_energy = 0; ///< Σ W JxW (J/m)
         double       plastic_power = 0; ///< Σ Ẇ^p JxW (W/m)
+        /// Σ ∂W/∂T (T − T_last) JxW (J/m): the work of the thermal strains
+        /// since the last evaluation with Δt > 0 (laws with
+        /// has_thermal_strain(); zero otherwise).
+        double thermal_expansion_work = 0;
         unsigned int n_failed      = 0; ///< points whose law update failed
         /// A cell (index into DofTables::active_cells) of the first batch
         /// with a failed point, if n_failed > 0.
@@ -322,6 +327,28 @@ namespace GrainShear
       /// Per point, of the last evaluation: ε^p, ε̇^p (1/s), Ẇ^p (W/m^3).
       std::vector<double> plastic_strain, plastic_strain_rate, plastic_work_rate;
 
+      /// Per point: T of the last evaluation (NaN before the first), for
+      /// the work of the thermal strains (empty without them).
+      std::vector<double> point_temperature;
+      /// The temperature of the last evaluation, for the output-only
+      /// evaluations (cell_stress()).
+      const VectorType *last_temperature = nullptr;
+      /// Books ∂W/∂T (T − T_last) JxW at point q of kernel cell k and
+      /// remembers T.
+      void
+      book_thermal_strain(const unsigned int k,
+                          const unsigned int q,
+                          const double       T,
+                          const double       dW_dT,
+                          const double       dt,
+                          Sums              &sums)
+      {
+        double &last = point_temperature[std::size_t(k) * n_q + q];
+        if (dt > 0. && std::isfinite(last))
+          sums.thermal_expansion_work += dW_dT * (T - last) * jxw(k, q);
+        last = T;
+      }
+
       // Temperature coupling (empty when not coupled).
       std::vector<unsigned int> temperature_indices; ///< 4 per kernel cell
       std::vector<double>       heating_fraction;    ///< δ per kernel cell
@@ -330,7 +357,8 @@ namespace GrainShear
       // Batch scratch, sized once in reinit().
       static constexpr unsigned int chunk_cells = 64;
       std::vector<Tensor<2, 2>>     F_batch, P_batch;
-      std::vector<double>           sigma_zz_batch, energy_batch, temperature_batch;
+      std::vector<double>           sigma_zz_batch, energy_batch, temperature_batch,
+        temperature_derivative_batch;
       // F-bar batch scratch: α_q per point; F_0 and T_0 per cell.
       std::vector<double>           alpha_batch;
       std::vector<Tensor<2, 2>>     F0_batch, T0_batch;

@@ -19,6 +19,9 @@ namespace GrainShear
       /// off: isothermal at the initial temperature (no plastic heating).
       std::string model               = "conduction";
       double      initial_temperature = 293.; ///< K, every body
+      /// Thermal strains α (T − T0) in the run, T0 the initial temperature
+      /// (the paper's laws have none: off by default).
+      bool thermal_expansion = false;
 
       void
       declare(dealii::ParameterHandler &prm);

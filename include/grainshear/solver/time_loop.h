@@ -435,6 +435,8 @@ namespace GrainShear
       double         stored_energy = 0; ///< local, of the last force evaluation
       double         plastic_power = 0; ///< local Σ Ẇ^p JxW of the last evaluation
       double         plastic_work  = 0; ///< local, accumulated ∫ Ẇ^p dV dt
+      /// local, accumulated ∫ ∂W/∂T dT dV: the work of the thermal strains
+      double         thermal_expansion_work = 0;
       double         boundary_work = 0; ///< local, accumulated
       double         boundary_power = 0; ///< local, at the current step
       /// Change of mechanical_energy() by the mesh changes so far (global).
