@@ -394,6 +394,14 @@ namespace GrainShear
     }
 
     void
+    CohesiveForce::append_failed(std::vector<std::uint64_t> &ids) const
+    {
+      for (unsigned int q = 0; q < state_old.size(); ++q)
+        if (state_old[q].lambda_max >= 1.)
+          ids.push_back(facets[q / 2].facet_id);
+    }
+
+    void
     CohesiveForce::save_state(StateRecords &records) const
     {
       std::vector<double> values;

@@ -848,6 +848,7 @@ namespace GrainShear
           node = ContactNodeResult();
       result.n_contacts = 0;
       result.log.clear();
+      result.links.clear();
       std::fill(shift.begin(), shift.end(), Tensor<1, 2>());
 
       double shortest = infinity;
@@ -917,6 +918,20 @@ namespace GrainShear
           auto &node = result.surfaces[c.slave_surface]
                                       [position_in[c.slave_surface][c.slave]];
           node.status |= ContactStatus::slave;
+          if (c.a == c.b)
+            result.links.push_back({c.slave_surface,
+                                    result.node_ids[c.slave],
+                                    result.node_ids[c.a],
+                                    result.node_ids[c.a],
+                                    1.,
+                                    0.});
+          else
+            result.links.push_back({c.slave_surface,
+                                    result.node_ids[c.slave],
+                                    result.node_ids[c.a],
+                                    result.node_ids[c.b],
+                                    c.w_a,
+                                    c.w_b});
           if (mu > 0. && c.lambda_n > 0. &&
               std::abs(c.lambda_t) >= mu * c.lambda_n * (1. - 1e-12))
             node.status |= ContactStatus::slipping;

@@ -617,6 +617,16 @@ namespace GrainShear
         }
     }
 
+    std::vector<double>
+    ContactInterfaces::node_tributary_lengths() const
+    {
+      std::vector<double> length(node_reference.size(), 0.);
+      for (const Surface &s : surfaces)
+        for (unsigned int p = 0; p < s.kernel.nodes.size(); ++p)
+          length[s.kernel.nodes[p]] = s.tributary_length[p];
+      return length;
+    }
+
     std::vector<ContactInterfaces::InterfaceMeasures>
     ContactInterfaces::measure(const VectorType &u) const
     {

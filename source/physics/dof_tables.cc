@@ -224,5 +224,24 @@ namespace GrainShear
       constraints.distribute(v);
       v.update_ghost_values();
     }
+
+    void
+    check_matching_numbering(const DofTables &vector, const DofTables &scalar)
+    {
+      AssertThrow(scalar.n_components == 1 &&
+                    vector.dof_handler.n_dofs() ==
+                      vector.n_components * scalar.dof_handler.n_dofs(),
+                  ExcMessage("check_matching_numbering: the tables do not "
+                             "belong to one triangulation."));
+      for (unsigned int c = 0; c < vector.active_cells.size(); ++c)
+        for (const unsigned int a : vector.active_cells[c]->vertex_indices())
+          for (unsigned int k = 0; k < vector.n_components; ++k)
+            AssertThrow(scalar_dof(vector.active_cells[c]->vertex_dof_index(a, k),
+                                   vector.n_components) ==
+                          scalar.active_cells[c]->vertex_dof_index(a, 0),
+                        ExcMessage("The temperature DoFs are not numbered like "
+                                   "the displacement DoFs; the interface "
+                                   "conduction relies on it (scalar_dof())."));
+    }
   } // namespace Physics
 } // namespace GrainShear

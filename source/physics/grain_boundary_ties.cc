@@ -677,6 +677,14 @@ namespace GrainShear
     }
 
     void
+    GrainBoundaryTies::append_failed(std::vector<std::uint64_t> &ids) const
+    {
+      for (unsigned int q = 0; q < state_old.size(); ++q)
+        if (state_old[q].mode == CohesiveExtrinsic::Mode::failed)
+          ids.push_back(facets[points[q].facet].facet_id);
+    }
+
+    void
     GrainBoundaryTies::append_tie_changes(std::vector<std::uint64_t> &codes)
     {
       reported_tied.resize(state_old.size(), 1);

@@ -4,7 +4,9 @@
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/physics/lumped_mass.h>
 
+#include <cctype>
 #include <cmath>
+#include <string>
 #include <limits>
 
 namespace GrainShear
@@ -27,8 +29,65 @@ namespace GrainShear
                         initial_temperature,
                         "Temperature of every body at t = 0 (K).",
                         Patterns::Double(0.));
+      prm.add_parameter(
+        "Grain boundary conductance",
+        grain_boundary_conductance,
+        "Heat transfer across an intact grain boundary of the polycrystal "
+        "(Sec. 2.2 gives the bulk conduction only): perfect (the default: "
+        "the temperature is continuous across an intact facet, as in a "
+        "conforming mesh; coincident nodes are given their capacity-"
+        "weighted mean temperature after each step, which conserves the "
+        "heat content exactly and costs no time step), or a conductance h "
+        "in W/(m^2 K), flux h (T_other - T) per unit length at the facet's "
+        "nodal points, explicit with the bulk conduction (its stable-step "
+        "bound joins the conduction's); 0 insulates every grain boundary. "
+        "A failed facet (damage D/G_IC = 1) conducts nothing either way. "
+        "Only with Model = conduction.",
+        Patterns::Anything());
+      prm.add_parameter(
+        "Contact conductance",
+        contact_conductance,
+        "Thermal contact conductance h of the contact interfaces, in "
+        "W/(m^2 K): flux h (T_other - T) per unit reference length at every "
+        "slave node the contact kernel pushes out of a master segment in "
+        "the step (node-to-segment: the slave's tributary length and the "
+        "master segment's shape functions, heat content conserved). Its "
+        "explicit stable-step bound 2 h (l_a + l_max)/C_a joins the "
+        "conduction's. Default 0: no heat crosses a contact, as in the "
+        "paper; measured steel contacts are 1e4-1e6 W/(m^2 K), so that the "
+        "conductance length k/h (38 um at 1e6) far exceeds the diffusion "
+        "length of a microsecond run (about 3 um in steel), and a "
+        "realistic h changes little. Only with Model = conduction.",
+        Patterns::Double(0.));
       prm.leave_subsection();
       prm.leave_subsection();
+    }
+
+    double
+    HeatParameters::grain_boundary_conductance_value() const
+    {
+      if (grain_boundary_conductance == "perfect")
+        return -1.;
+      std::size_t end   = 0;
+      double      value = -1.;
+      try
+        {
+          value = std::stod(grain_boundary_conductance, &end);
+        }
+      catch (...)
+        {
+          end = 0;
+        }
+      while (end < grain_boundary_conductance.size() &&
+             std::isspace(grain_boundary_conductance[end]))
+        ++end;
+      AssertThrow(end == grain_boundary_conductance.size() && end > 0 &&
+                    std::isfinite(value) && value >= 0.,
+                  ExcMessage("Physics/Heat/Grain boundary conductance = \"" +
+                             grain_boundary_conductance +
+                             "\": give perfect or a conductance >= 0 in "
+                             "W/(m^2 K)."));
+      return value;
     }
 
     void
@@ -86,6 +145,17 @@ namespace GrainShear
     void
     HeatConduction::advance(const double      dt,
                             const VectorType &heat_power,
+                            const VectorType &interface_power,
+                            VectorType       &temperature)
+    {
+      extra_power = &interface_power;
+      advance(dt, heat_power, true, temperature);
+      extra_power = nullptr;
+    }
+
+    void
+    HeatConduction::advance(const double      dt,
+                            const VectorType &heat_power,
                             const bool        conduct,
                             VectorType       &temperature)
     {
@@ -109,6 +179,9 @@ namespace GrainShear
           dofs->condense(flux);
           flux.compress(VectorOperation::add);
         }
+      if (extra_power)
+        for (unsigned int i = 0; i < n; ++i)
+          flux.local_element(i) += extra_power->local_element(i);
       for (unsigned int i = 0; i < n; ++i)
         temperature.local_element(i) +=
           dt * inverse_capacity.local_element(i) *

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace GrainShear
@@ -116,6 +117,21 @@ namespace GrainShear
       bulk.couple_temperature(temperature_dofs);
       temperature_dofs.initialize_vector(temperature);
       temperature_dofs.initialize_vector(heat_power);
+      if (interface_heat)
+        {
+          VectorType capacity(heat.capacity);
+          capacity.update_ghost_values();
+          grain_boundary_heat.reinit(temperature_dofs, capacity);
+          contact_heat = Physics::ContactConduction();
+          if (with_contact)
+            contact_heat.reinit(temperature_dofs,
+                                contact,
+                                dofs.n_components,
+                                capacity,
+                                run_parameters.heat.contact_conductance);
+          temperature_dofs.initialize_vector(interface_power);
+          grain_boundary_heat_synced = false;
+        }
 
       Physics::assemble_lumped_mass(dofs, density_of_cell, mass);
       mass.update_ghost_values();
@@ -239,10 +255,21 @@ namespace GrainShear
         }
       // Explicit conduction must be stable with the same step; it nearly
       // always is by orders of magnitude (ρ c h² / k ≫ h / c_1).
+      // The interfaces' links add to the conduction's largest eigenvalue:
+      // Δt_T = 2/(λ_bulk + λ_interfaces).
       const bool conduct = run_parameters.heat.model == "conduction";
-      if (conduct && heat.stable_time_step() < stable_step.dt)
+      const double interface_lambda =
+        interface_heat ? grain_boundary_heat.eigenvalue_bound() +
+                           contact_heat.eigenvalue_bound() :
+                         0.;
+      interface_heat_step = interface_lambda > 0 ?
+                              2. / interface_lambda :
+                              std::numeric_limits<double>::infinity();
+      const double heat_step =
+        2. / (2. / heat.stable_time_step() + interface_lambda);
+      if (conduct && heat_step < stable_step.dt)
         {
-          stable_step.dt              = heat.stable_time_step();
+          stable_step.dt              = heat_step;
           stable_step.heat_limited = true;
         }
 
@@ -349,6 +376,29 @@ namespace GrainShear
             << "\nHeat: " << run_parameters.heat.model
             << ", stable conduction step " << 1e9 * heat.stable_time_step()
             << " ns" << std::endl;
+      if (interface_heat)
+        {
+          pcout << "Heat across interfaces:";
+          if (grain_boundary_heat.active())
+            {
+              const auto gb = grain_boundary_heat.statistics();
+              pcout << " grain boundaries "
+                    << (grain_boundary_heat.is_perfect() ?
+                          std::string("perfect") :
+                          run_parameters.heat.grain_boundary_conductance +
+                            " W/(m^2 K)")
+                    << " (" << gb.n_points << " points";
+              if (grain_boundary_heat.is_perfect())
+                pcout << ", " << gb.n_clusters << " node clusters, "
+                      << gb.n_uncoupled << " non-coincident points uncoupled";
+              pcout << ");";
+            }
+          if (contact_heat.active())
+            pcout << " contact conductance "
+                  << run_parameters.heat.contact_conductance << " W/(m^2 K);";
+          pcout << " stable step of the interface links "
+                << 1e9 * interface_heat_step << " ns" << std::endl;
+        }
       if (with_cohesive)
         pcout << "Grain boundaries: " << cohesive.n_facets() << " facets, "
               << 1e6 * cohesive.total_length()
@@ -518,6 +568,32 @@ namespace GrainShear
           extra.insert(extra.end(), more.begin(), more.end());
         }
       dofs.add_ghost_indices(extra);
+
+      // Heat across interfaces: the partner temperatures as extra ghosts,
+      // found through the displacement DoFs of the same vertices.
+      const auto &heat_parameters = run_parameters.heat;
+      const bool  conduct         = heat_parameters.model == "conduction";
+      const double gb_conductance =
+        conduct && with_cohesive ? heat_parameters.grain_boundary_conductance_value() : 0.;
+      const double contact_conductance =
+        conduct && with_contact ? heat_parameters.contact_conductance : 0.;
+      interface_heat = gb_conductance != 0. || contact_conductance > 0.;
+      std::vector<types::global_dof_index> temperature_extra;
+      if (with_cohesive)
+        temperature_extra = grain_boundary_heat.collect(cohesive,
+                                                        dofs.n_components,
+                                                        temperature_dofs,
+                                                        gb_conductance);
+      if (contact_conductance > 0.)
+        {
+          const auto more = Physics::ContactConduction::ghost_dofs(contact, dofs.n_components);
+          temperature_extra.insert(temperature_extra.end(), more.begin(), more.end());
+        }
+      if (interface_heat)
+        {
+          Physics::check_matching_numbering(dofs, temperature_dofs);
+          temperature_dofs.add_ghost_indices(temperature_extra);
+        }
       if (with_cohesive)
         cohesive.reinit(dofs,
                         run_parameters.cohesive,
@@ -530,6 +606,47 @@ namespace GrainShear
         crack.collect(cohesive, 1e-6 * stack.width_um, comm, with_ties ? &ties : nullptr);
       cohesive.set_failed_points_free(with_crack);
       ties.set_failed_points_free(with_crack);
+    }
+
+    void
+    TimeLoop::conduct_across_interfaces(const double dt)
+    {
+      if (grain_boundary_heat.active())
+        {
+          // The facets failed before a mesh change or restart, then each
+          // step's new failures (the crack-face contact has collected them
+          // already this step if it runs).
+          if (!grain_boundary_heat_synced)
+            {
+              std::vector<std::uint64_t> failed;
+              if (with_ties)
+                ties.append_failed(failed);
+              else
+                cohesive.append_failed(failed);
+              grain_boundary_heat.mark_failed(failed);
+              grain_boundary_heat_synced = true;
+            }
+          if (!with_crack)
+            {
+              new_failures.clear();
+              if (with_ties)
+                ties.append_new_failures(new_failures);
+              else
+                cohesive.append_new_failures(new_failures);
+            }
+          grain_boundary_heat.mark_failed(new_failures);
+        }
+      interface_power = 0.;
+      if (grain_boundary_heat.active() && !grain_boundary_heat.is_perfect())
+        {
+          interface_power.zero_out_ghost_values();
+          grain_boundary_heat.add_power(temperature, interface_power);
+          interface_power.compress(VectorOperation::add);
+        }
+      if (contact_heat.active())
+        contact_heat.add_power(contact.result(), temperature, interface_power);
+      heat.advance(dt, heat_power, interface_power, temperature);
+      grain_boundary_heat.equalize(temperature);
     }
 
     void
@@ -700,10 +817,13 @@ namespace GrainShear
       if (run_parameters.heat.model != "off")
         {
           TimerOutput::Scope scope(timer, "Heat - conduction and heating");
-          heat.advance(dt,
-                       heat_power,
-                       run_parameters.heat.model == "conduction",
-                       temperature);
+          if (interface_heat)
+            conduct_across_interfaces(dt);
+          else
+            heat.advance(dt,
+                         heat_power,
+                         run_parameters.heat.model == "conduction",
+                         temperature);
         }
       {
         TimerOutput::Scope scope(timer, "Solver - update");

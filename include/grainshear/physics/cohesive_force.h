@@ -205,6 +205,12 @@ namespace GrainShear
       void
       append_new_failures(std::vector<std::uint64_t> &ids);
 
+      /// Append to @p ids the facet id of every point whose committed
+      /// history has failed (reported or not): the whole crack state, for
+      /// the couplings rebuilt after a mesh change or a restart.
+      void
+      append_failed(std::vector<std::uint64_t> &ids) const;
+
       /// The cohesive contribution to the stable time step.
       struct StiffnessLimit
       {

@@ -207,6 +207,20 @@ namespace GrainShear
       /// Slave contacts found in the first sweep.
       unsigned int n_contacts = 0;
 
+      /// A contact that acts after the correction (normal impulse or
+      /// position shift > 0: the nodes whose status is slave), as node ids:
+      /// the slave and its master segment (a, b) with the weights N_a, N_b
+      /// where it projects (a == b: a master vertex, N_a = 1). What
+      /// conducts heat across the interface (ContactConduction). Filled
+      /// every step; the vector keeps its capacity.
+      struct Link
+      {
+        unsigned int slave_surface; ///< surface of the slave node
+        unsigned int slave, a, b;   ///< node ids
+        double       w_a, w_b;      ///< N_a, N_b (sum 1)
+      };
+      std::vector<Link> links;
+
       /// One contact update (ContactParameters::debug_log).
       struct LogEntry
       {

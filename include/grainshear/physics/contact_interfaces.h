@@ -251,7 +251,7 @@ namespace GrainShear
       unsigned int
       n_nodes() const
       {
-        return node_mass.size();
+        return node_reference.size();
       }
 
       /// The last kernel result (per surface, per node: status, forces).
@@ -260,6 +260,25 @@ namespace GrainShear
       {
         return kernel_result;
       }
+
+      /// Members of kernel node @p k (the surface vertices merged into it):
+      /// [member_begin(k), member_begin(k + 1)).
+      unsigned int
+      member_begin(const unsigned int k) const
+      {
+        return member_start[k];
+      }
+
+      /// Global x DoF (periodic master) of member @p j.
+      types::global_dof_index
+      member_dof(const unsigned int j) const
+      {
+        return member_dof_x[j];
+      }
+
+      /// Per kernel node: its tributary reference length on its surface (m).
+      std::vector<double>
+      node_tributary_lengths() const;
 
     private:
       /// The kernel nodes' positions and velocities (mass-weighted means of

@@ -171,6 +171,29 @@ namespace GrainShear
       unsigned int
       resolved_local_index(const types::global_dof_index i) const;
     };
+
+    /**
+     * The DoF of the 1-component table (the temperature) at the vertex
+     * whose DoF of component c is @p vector_dof in an n-component table on
+     * the same triangulation (the displacement): vector_dof / n. Why it
+     * holds: deal.II numbers the vertex DoFs of FE_Q(1)^n and of FE_Q(1)
+     * in the same order of vertices, n at a time, on every rank (no
+     * renumbering here), and the periodicity constraints are the same per
+     * component, so periodic masters correspond too. Couplings collected on
+     * the displacement DoFs (grain-boundary facets, contact surfaces) reach
+     * the temperature through it; check_matching_numbering() verifies it.
+     */
+    inline types::global_dof_index
+    scalar_dof(const types::global_dof_index vector_dof,
+               const unsigned int            n_components)
+    {
+      return vector_dof / n_components;
+    }
+
+    /// Throws unless scalar_dof() maps every vertex DoF of the owned cells
+    /// of @p vector to that vertex's DoF in @p scalar (1 component).
+    void
+    check_matching_numbering(const DofTables &vector, const DofTables &scalar);
   } // namespace Physics
 } // namespace GrainShear
 

@@ -168,6 +168,10 @@ namespace GrainShear
       void
       append_new_failures(std::vector<std::uint64_t> &ids);
 
+      /// As CohesiveForce::append_failed(), for the points homed here.
+      void
+      append_failed(std::vector<std::uint64_t> &ids) const;
+
       /**
        * The points homed here whose tied state (committed history:
        * mode tied or not) changed since the last call, as codes

@@ -19,6 +19,16 @@ namespace GrainShear
       /// off: isothermal at the initial temperature (no plastic heating).
       std::string model               = "conduction";
       double      initial_temperature = 293.; ///< K, every body
+      /// Across intact grain boundaries: "perfect" (T continuous) or a
+      /// conductance h in W/(m² K) (0: insulating, the former behaviour).
+      std::string grain_boundary_conductance = "perfect";
+      /// Across contact interfaces in contact, W/(m² K); 0: insulating.
+      double contact_conductance = 0.;
+
+      /// grain_boundary_conductance as a number: h (W/(m² K)), or
+      /// GrainBoundaryConduction::perfect (< 0). Throws on anything else.
+      double
+      grain_boundary_conductance_value() const;
 
       void
       declare(dealii::ParameterHandler &prm);
@@ -66,6 +76,14 @@ namespace GrainShear
               const bool        conduct,
               VectorType       &temperature);
 
+      /// As above, with the conduction across interfaces @p interface_power
+      /// (W/m, owned entries, evaluated at T^n) added to the heat power.
+      void
+      advance(const double      dt,
+              const VectorType &heat_power,
+              const VectorType &interface_power,
+              VectorType       &temperature);
+
       /// Local heat content Σ C_a (T_a − T_ref) over owned nodes (J/m).
       double
       heat_content(const VectorType &temperature, const double T_ref) const;
@@ -77,6 +95,7 @@ namespace GrainShear
       std::vector<double> conductance; ///< 16 per owned cell: k ∫∇N_a·∇N_b
       VectorType          inverse_capacity;
       VectorType          flux;        ///< scratch: −K T (ghosted layout)
+      const VectorType   *extra_power = nullptr; ///< interface power, if any
       double              stable_step = 0;
     };
   } // namespace Physics

@@ -12,9 +12,11 @@
 #include <grainshear/physics/absorbing_boundary.h>
 #include <grainshear/physics/bulk_force.h>
 #include <grainshear/physics/cohesive_force.h>
+#include <grainshear/physics/contact_conduction.h>
 #include <grainshear/physics/contact_interfaces.h>
 #include <grainshear/physics/crack_face_contact.h>
 #include <grainshear/physics/dof_tables.h>
+#include <grainshear/physics/grain_boundary_conduction.h>
 #include <grainshear/physics/grain_boundary_ties.h>
 #include <grainshear/physics/heat_conduction.h>
 #include <grainshear/solver/time_stepping.h>
@@ -391,6 +393,20 @@ namespace GrainShear
       VectorType temperature;  ///< nodal T (K), ghosted
       VectorType heat_power;   ///< nodal plastic heating δ Ẇ^p (W/m)
       Physics::HeatConduction heat;
+      /// Heat across intact grain boundaries and closed contacts (doc/model.md,
+      /// "Heat across interfaces"), on when either conducts.
+      Physics::GrainBoundaryConduction grain_boundary_heat;
+      Physics::ContactConduction       contact_heat;
+      bool       interface_heat = false;
+      /// Whether grain_boundary_heat knows the facets failed before the
+      /// last mesh change or restart (set at the first step after it).
+      bool       grain_boundary_heat_synced = false;
+      VectorType interface_power; ///< W/m, owned entries
+      double     interface_heat_step = 0; ///< 2/λ of the interfaces (s)
+
+      /// One conduction step with the interfaces' heat transfer.
+      void
+      conduct_across_interfaces(const double dt);
 
       std::vector<unsigned int> interface_cells; ///< specimen cells on y = H1
       std::vector<unsigned char>
