@@ -23,6 +23,9 @@
 // symmetry plane), theta = T - T_m, theta0 = (T1 - T2)/2 on the target:
 //   theta/theta0 = erf(xi) + exp(H x + H^2 kappa t) erfc(xi + H sqrt(kappa t)),
 //   xi = x / (2 sqrt(kappa t)).
+// (a') The same boundary with a finite conductance h = 1e7 W/(m^2 K),
+// steel in both grains: the Robin solution of (b) below. (a'') Perfect,
+// every facet marked failed: nothing crosses, both sides keep T1, T2.
 // Printed: computed and analytic temperatures at the interface and a few
 // distances on both sides, with the error relative to the initial jump
 // T1 - T2, and the relative change of the heat content (round-off); (b)
@@ -90,10 +93,25 @@ namespace
     return Utilities::MPI::sum(heat.heat_content(T, 0.), MPI_COMM_WORLD);
   }
 
-  void
-  perfect_grain_boundary()
+  /// Carslaw-Jaeger: a half-space at theta0 cooled through H towards 0,
+  /// theta/theta0 at depth x after t.
+  double
+  robin(const double x, const double H, const double kappa, const double t)
   {
-    deallog << "(a) intact grain boundary, perfect conductance" << std::endl;
+    const double root = std::sqrt(kappa * t), xi = x / (2 * root);
+    return std::erf(xi) + std::exp(H * x + H * H * kappa * t) * std::erfc(xi + H * root);
+  }
+
+  /// (a) perfect: steel and ceramic, erfc; (a') finite h: steel on both
+  /// sides, Robin; (a'') perfect with every facet failed: no conduction.
+  void
+  grain_boundary(const double h, const bool failed)
+  {
+    const bool perfect = h < 0;
+    deallog << "(a) intact grain boundary, "
+            << (perfect ? std::string("perfect conductance") :
+                          "conductance h = 1e7 W/(m^2 K)")
+            << (failed ? ", every facet failed" : "") << std::endl;
     parallel::distributed::Triangulation<2> tria(MPI_COMM_WORLD);
     const GrainShearTests::TwoGrains two = GrainShearTests::make_two_grains(tria);
     tria.refine_global(2);
@@ -109,10 +127,11 @@ namespace
     dofs.add_ghost_indices(cohesive.collect(dofs, grain));
 
     Physics::GrainBoundaryConduction conduction;
-    temperature_dofs.add_ghost_indices(
-      conduction.collect(cohesive, 2, temperature_dofs, Physics::GrainBoundaryConduction::perfect));
+    temperature_dofs.add_ghost_indices(conduction.collect(cohesive, 2, temperature_dofs, h));
 
-    const double rho_c[2] = {7861. * 477., 3980. * 880.}, k[2] = {38., 26.};
+    // Grain A steel; grain B the ceramic (perfect) or steel too (finite h).
+    const double rho_c[2] = {7861. * 477., perfect ? 3980. * 880. : 7861. * 477.},
+                 k[2]     = {38., perfect ? 26. : 38.};
     const unsigned int n = temperature_dofs.active_cells.size();
     std::vector<double> capacity_of(n), conductivity_of(n);
     std::vector<unsigned int> side_of(n); // 0: grain A, 1: grain B
@@ -125,48 +144,67 @@ namespace
       }
     Physics::HeatConduction heat;
     heat.reinit(temperature_dofs, capacity_of, conductivity_of);
-    Physics::VectorType capacity(heat.capacity), T, Q;
+    Physics::VectorType capacity(heat.capacity), T, Q, P;
     capacity.update_ghost_values();
     conduction.reinit(temperature_dofs, capacity);
+    if (failed)
+      {
+        const auto ids = cohesive.local_facet_ids();
+        conduction.mark_failed(std::vector<std::uint64_t>(ids.begin(), ids.end()));
+      }
     const auto stats = conduction.statistics();
     deallog << "points " << stats.n_points << ", clusters " << stats.n_clusters
-            << ", uncoupled " << stats.n_uncoupled << std::endl;
+            << ", uncoupled " << stats.n_uncoupled << ", failed facets "
+            << stats.n_failed << std::endl;
+    if (!perfect)
+      std::cout << "(a') bulk step " << heat.stable_time_step() << " s, links "
+                << 2. / conduction.eigenvalue_bound() << " s" << std::endl;
 
     temperature_dofs.initialize_vector(T);
     temperature_dofs.initialize_vector(Q);
+    temperature_dofs.initialize_vector(P);
     for (unsigned int c = 0; c < n; ++c)
       for (unsigned int a = 0; a < 4; ++a)
         T.local_element(temperature_dofs.index(c, a)) = side_of[c] == 0 ? T1 : T2;
     T.update_ghost_values();
     const double content0 = content(heat, T);
 
-    const double end = 0.1e-6, dt = 0.5 * heat.stable_time_step();
-    double       t   = 0;
+    const double end = 0.1e-6,
+                 dt  = 0.5 * 2. / (2. / heat.stable_time_step() + conduction.eigenvalue_bound());
+    double t = 0;
     while (t < end - 1e-3 * dt)
       {
         const double step = std::min(dt, end - t);
-        heat.advance(step, Q, true, T);
+        P = 0.;
+        P.zero_out_ghost_values();
+        conduction.add_power(T, P);
+        P.compress(VectorOperation::add);
+        heat.advance(step, Q, P, T);
         conduction.equalize(T);
         t += step;
       }
 
-    const double e[2]  = {std::sqrt(k[0] * rho_c[0]), std::sqrt(k[1] * rho_c[1])};
-    const double Ti    = (e[0] * T1 + e[1] * T2) / (e[0] + e[1]);
-    const double y     = 5e-6;
-    const auto   on_side = [&](const unsigned int s) {
+    const double e[2] = {std::sqrt(k[0] * rho_c[0]), std::sqrt(k[1] * rho_c[1])};
+    const double Ti   = (e[0] * T1 + e[1] * T2) / (e[0] + e[1]);
+    const double y    = 5e-6;
+    const auto   analytic = [&](const unsigned int s, const double d) {
+      const double T_side = s == 0 ? T1 : T2;
+      if (failed)
+        return T_side;
+      if (perfect)
+        return Ti + (T_side - Ti) * std::erf(d / (2 * std::sqrt(k[s] / rho_c[s] * t)));
+      return 0.5 * (T1 + T2) +
+             0.5 * (T_side - (s == 0 ? T2 : T1)) * robin(d, 2 * h / k[s], k[s] / rho_c[s], t);
+    };
+    const auto on_side = [&](const unsigned int s) {
       return [&, s](const DoFHandler<2>::active_cell_iterator &cell) {
         const double x = cell->center()[0];
         return ((x > 5e-6 && x < 15e-6) ? 1u : 0u) == s;
       };
     };
-    print_row("interface, grain A side", nodal_value(temperature_dofs, T, Point<2>(5e-6, y), on_side(0)), Ti);
-    print_row("interface, grain B side", nodal_value(temperature_dofs, T, Point<2>(5e-6, y), on_side(1)), Ti);
-    for (const double d : {0.625e-6, 1.25e-6, 2.5e-6})
+    for (const double d : {0., 0.625e-6, 1.25e-6, 2.5e-6})
       for (unsigned int s = 0; s < 2; ++s)
         {
-          const double kappa = k[s] / rho_c[s];
-          const double analytic =
-            Ti + ((s == 0 ? T1 : T2) - Ti) * std::erf(d / (2 * std::sqrt(kappa * t)));
           std::ostringstream where;
           where << (s == 0 ? "grain A, " : "grain B, ") << 1e6 * d << " um";
           print_row(where.str(),
@@ -174,7 +212,7 @@ namespace
                                 T,
                                 Point<2>(5e-6 + (s == 0 ? -d : d), y),
                                 on_side(s)),
-                    analytic);
+                    analytic(s, d));
         }
     const double change = content(heat, T) / content0 - 1.;
     deallog << "heat content change relative below 1e-13: "
@@ -291,15 +329,10 @@ namespace
             << (fewest_links >= 4 && most_links <= (symmetric ? 8u : 4u)) << std::endl;
 
     const double Tm = 0.5 * (T1 + T2), theta0 = 0.5 * (T1 - T2), H = 2 * h / k;
-    const double root = std::sqrt(kappa * t);
-    const auto   robin = [&](const double x) {
-      const double xi = x / (2 * root);
-      return std::erf(xi) + std::exp(H * x + H * H * kappa * t) * std::erfc(xi + H * root);
-    };
     for (const double d : {0., 1e-6, 2e-6, 4e-6})
       for (unsigned int s = 0; s < 2; ++s)
         {
-          const double analytic = Tm + (s == 0 ? 1. : -1.) * theta0 * robin(d);
+          const double analytic = Tm + (s == 0 ? 1. : -1.) * theta0 * robin(d, H, kappa, t);
           std::ostringstream where;
           where << (s == 0 ? "target, " : "specimen, ") << 1e6 * d << " um";
           print_row(where.str(),
@@ -322,7 +355,9 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   GrainShearTests::initlog();
-  perfect_grain_boundary();
+  grain_boundary(Physics::GrainBoundaryConduction::perfect, false);
+  grain_boundary(1e7, false);
+  grain_boundary(Physics::GrainBoundaryConduction::perfect, true);
   contact_with_conductance(true);
   contact_with_conductance(false);
   deallog << "OK" << std::endl;

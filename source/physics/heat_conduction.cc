@@ -48,10 +48,12 @@ namespace GrainShear
         "Contact conductance",
         contact_conductance,
         "Thermal contact conductance h of the contact interfaces, in "
-        "W/(m^2 K): flux h (T_other - T) per unit reference length at every "
-        "slave node the contact kernel pushes out of a master segment in "
-        "the step (node-to-segment: the slave's tributary length and the "
-        "master segment's shape functions, heat content conserved). Its "
+        "W/(m^2 K): flux h (T_other - T) per unit reference length where "
+        "the contact kernel acts in the step (node-to-segment: each slave "
+        "node conducts half over its tributary length to the master "
+        "segment's shape-function mean, a master node that is no slave "
+        "conducts its half through its slaves; what leaves one side enters "
+        "the other). Its "
         "explicit stable-step bound 2 h (l_a + l_max)/C_a joins the "
         "conduction's. Default 0: no heat crosses a contact, as in the "
         "paper; measured steel contacts are 1e4-1e6 W/(m^2 K), so that the "
