@@ -28,6 +28,8 @@ namespace GrainShear
     {
       conductance = h;
       lambda      = 0.;
+      if (!active()) // no ghosts were asked for
+        return;
       const unsigned int n_nodes   = contact.n_nodes();
       const unsigned int n_members = contact.member_begin(n_nodes);
       tributary                    = contact.node_tributary_lengths();
