@@ -5,6 +5,12 @@
 //                field files (PVD index) every 5 ns;
 //   polycrystal: 100 Weibull grains cracking, crack-face contact, contact
 //                anvils with friction (tests/polycrystal_crack_faces.prm);
+//   polycrystal_heat: the same with thermo-viscoplastic anvils, conduction
+//                and heat across the contacts (Contact conductance = 1e8
+//                W/(m^2 K)) and the intact grain boundaries (perfect),
+//                frictionless (with friction and plastic anvils the
+//                tractions of 1 and 2 ranks part by round-off growing
+//                beyond the 1e-6 this test allows, whatever the heat does);
 //   adaptive:    the plastic run with the anvils adapted every 10 steps
 //                (Solver/Mesh refinement): the checkpoint carries the
 //                refined mesh, and the resumed run rebuilds it;
@@ -363,6 +369,20 @@ main()
   check_case("elastic", elastic, "0.005");
   check_case("plastic", plastic, "0.005");
   check_case("polycrystal", polycrystal, "0.0003");
+  // The same with heat crossing the interfaces: thermo-viscoplastic anvils
+  // heat up, the contact conducts into the specimen and the intact grain
+  // boundaries conduct perfectly while failed facets stop it (the resumed
+  // run must find the facets failed before the checkpoint again).
+  check_case("polycrystal_heat",
+             polycrystal +
+               "subsection Materials\n  subsection Steel\n"
+               "    set Model = thermo-viscoplastic\n  end\nend\n"
+               "subsection Physics\n  subsection Heat\n"
+               "    set Model = conduction\n"
+               "    set Contact conductance = 1e8\n  end\n"
+               "  subsection Contact\n    set Friction coefficient = 0\n"
+               "  end\nend\n",
+             "0.0003");
   check_case("adaptive",
              plastic +
                "subsection Solver\n  subsection Mesh refinement\n"
