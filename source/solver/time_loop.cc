@@ -265,8 +265,11 @@ namespace GrainShear
       interface_heat_step = interface_lambda > 0 ?
                               2. / interface_lambda :
                               std::numeric_limits<double>::infinity();
+      // (Without interface links exactly the bulk step, not 2/(2/Δt).)
       const double heat_step =
-        2. / (2. / heat.stable_time_step() + interface_lambda);
+        interface_lambda > 0 ?
+          2. / (2. / heat.stable_time_step() + interface_lambda) :
+          heat.stable_time_step();
       if (conduct && heat_step < stable_step.dt)
         {
           stable_step.dt              = heat_step;
