@@ -576,8 +576,9 @@ namespace GrainShear
       // found through the displacement DoFs of the same vertices.
       const auto &heat_parameters = run_parameters.heat;
       const bool  conduct         = heat_parameters.model == "conduction";
-      const double gb_conductance =
-        conduct && with_cohesive ? heat_parameters.grain_boundary_conductance_value() : 0.;
+      // (Parsed always, so that a misspelt value is refused in any run.)
+      const double gb_value = heat_parameters.grain_boundary_conductance_value();
+      const double gb_conductance = conduct && with_cohesive ? gb_value : 0.;
       const double contact_conductance =
         conduct && with_contact ? heat_parameters.contact_conductance : 0.;
       interface_heat = gb_conductance != 0. || contact_conductance > 0.;
