@@ -39,13 +39,21 @@ namespace GrainShear
       , triangulation(comm)
       , dofs(triangulation, 2)
       , temperature_dofs(triangulation, 1)
-      , laws(run.steel, run.ceramic)
+      , laws(run.steel,
+             run.ceramic,
+             run.heat.thermal_expansion ?
+               std::optional<double>(run.heat.initial_temperature) :
+               std::nullopt)
     {}
 
     void
     TimeLoop::setup()
     {
       TimerOutput::Scope scope(timer, "Setup - mesh, tables, initial state");
+      if (run_parameters.residual_stress.enabled)
+        laws.set_residual_cooling(
+          run_parameters.heat.initial_temperature -
+          run_parameters.residual_stress.stress_free_temperature);
       build_mesh();
       setup_offline_data();
       initialize_state();
@@ -298,6 +306,8 @@ namespace GrainShear
 
       // The specimen and the flyer move at v0, the target rests.
       u = 0.;
+      if (run_parameters.residual_stress.enabled)
+        cool_specimen();
       const Tensor<1, 2> v0 = loading.flyer_velocity();
       Physics::initial_velocity(
         dofs,
@@ -336,7 +346,14 @@ namespace GrainShear
       step          = 0;
       boundary_work = 0;
       plastic_work  = 0;
+      thermal_expansion_work = 0;
       compute_internal_forces(0.);
+      // Facets cracked in the cooling pre-step come in failed with their
+      // G_IC booked by the law: energy of the cooling, not of this run.
+      cooling_dissipation =
+        with_cohesive ?
+          Utilities::MPI::sum(cohesive_sums.dissipated_energy, comm) :
+          0.;
       boundary_power = 0;
       half_kick_energy         = 0.;
       largest_crack_face_depth = 0.;
@@ -443,6 +460,15 @@ namespace GrainShear
               << " interface(s), "
               << contact.n_nodes() << " surface nodes, friction coefficient "
               << run_parameters.contact.friction_coefficient << std::endl;
+      if (run_parameters.residual_stress.enabled)
+        {
+          pcout << "Residual stress (cooling pre-step, "
+                << "doc/residual_stress.md):";
+          for (const auto &[name, value] : residual_stress_figures())
+            pcout << "\n  " << name.substr(name.find(':') + 2) << ": "
+                  << value;
+          pcout << std::endl;
+        }
     }
 
     StableTimeStep
@@ -703,6 +729,7 @@ namespace GrainShear
           u, f, dt, &temperature, &heat_power, Cells::boundary);
         sums.stored_energy += boundary.stored_energy;
         sums.plastic_power += boundary.plastic_power;
+        sums.thermal_expansion_work += boundary.thermal_expansion_work;
         if (sums.n_failed == 0)
           sums.failed_cell = boundary.failed_cell;
         sums.n_failed += boundary.n_failed;
@@ -716,6 +743,7 @@ namespace GrainShear
         }
       stored_energy = sums.stored_energy;
       plastic_power = sums.plastic_power;
+      thermal_expansion_work += sums.thermal_expansion_work;
       const unsigned int n_failed = Utilities::MPI::sum(sums.n_failed, comm);
       if (n_failed > 0)
         {
@@ -895,6 +923,7 @@ namespace GrainShear
         stored,
         boundary,
         plastic,
+        thermal_expansion,
         heat_content,
         force_x,
         force_y,
@@ -927,6 +956,7 @@ namespace GrainShear
       local[half_kick] = half_kick_energy;
       local[boundary] = boundary_work;
       local[plastic]  = plastic_work;
+      local[thermal_expansion] = thermal_expansion_work;
       local[heat_content] =
         heat.heat_content(temperature, run_parameters.heat.initial_temperature);
       u.update_ghost_values();
@@ -984,13 +1014,15 @@ namespace GrainShear
       row.stored_energy             = global[stored];
       row.boundary_work             = global[boundary];
       row.plastic_work              = global[plastic];
+      row.thermal_expansion_work    = global[thermal_expansion];
       row.heat_content              = global[heat_content];
       row.interface_shear_traction  = global[force_x] / L;
       row.interface_normal_traction = -global[force_y] / L;
       if (with_cohesive)
         {
           row.cohesive_stored_energy       = global[coh_stored];
-          row.cohesive_dissipated_energy   = global[coh_dissipated];
+          row.cohesive_dissipated_energy =
+            global[coh_dissipated] - cooling_dissipation;
           row.grain_boundary_friction_work = global[coh_friction];
           row.cracked_fraction_softening =
             global[coh_softening] / cohesive.total_length();
@@ -1035,7 +1067,7 @@ namespace GrainShear
         row.plastic_work + row.cohesive_dissipated_energy +
         row.grain_boundary_friction_work + row.contact_loss +
         row.crack_contact_loss - initial_energy - row.boundary_work -
-        remeshing_energy;
+        row.thermal_expansion_work - remeshing_energy;
       row.remeshing_energy = remeshing_energy;
       for (unsigned int b = 0; b < 3; ++b)
         {
@@ -1499,6 +1531,7 @@ namespace GrainShear
       solver.put_sum("boundary work", boundary_work);
       solver.put_sum("boundary power", boundary_power);
       solver.put_sum("plastic work", plastic_work);
+      solver.put_sum("thermal expansion work", thermal_expansion_work);
       solver.put_sum("plastic power", plastic_power);
       solver.put_sum("stored energy", stored_energy);
       solver.put_sum("half-kick energy", half_kick_energy);
@@ -1609,6 +1642,7 @@ namespace GrainShear
       boundary_work  = solver.get_sum("boundary work");
       boundary_power = solver.get_sum("boundary power");
       plastic_work   = solver.get_sum("plastic work");
+      thermal_expansion_work = solver.get_sum("thermal expansion work");
       plastic_power  = solver.get_sum("plastic power");
       stored_energy  = solver.get_sum("stored energy");
       half_kick_energy = solver.get_sum("half-kick energy");
@@ -1662,7 +1696,10 @@ namespace GrainShear
       std::ofstream     summary(name);
       Output::write_run_summary(summary,
                                 history_rows,
-                                {initial_time_step, stable_step.dt, stop_reason});
+                                {initial_time_step,
+                                 stable_step.dt,
+                                 stop_reason,
+                                 residual_stress_figures()});
       AssertThrow(summary.good(),
                   ExcMessage("Could not write the run summary " + name +
                              " (Output/Summary file)."));

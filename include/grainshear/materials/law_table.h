@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,8 @@ namespace GrainShear
       double taylor_quinney_coefficient    = 0.9;   ///< δ, Table 3
       double specific_heat                 = 477.;  ///< c (J/kg/K), Table 3
       double thermal_conductivity          = 38.;   ///< k (W/m/K), Table 3
+      /// α (1e-6/K), AISI 4340 near room temperature
+      double thermal_expansion             = 12.3;
 
       void
       declare(dealii::ParameterHandler &prm);
@@ -72,6 +75,10 @@ namespace GrainShear
       unsigned int seed          = 1; ///< seed of the random orientations
       double specific_heat        = 795.; ///< c (J/kg/K), Table 3
       double thermal_conductivity = 26.;  ///< k (W/m/K), Table 3
+      /// Linear thermal expansion perpendicular to and along the crystal
+      /// axis 3 (the c axis), 1e-6/K: secant values of sapphire between
+      /// room temperature and ~1500 K (doc/residual_stress.md).
+      double thermal_expansion_a = 8.3, thermal_expansion_c = 9.1;
 
       void
       declare(dealii::ParameterHandler &prm);
@@ -134,11 +141,44 @@ namespace GrainShear
     class LawTable
     {
     public:
-      LawTable(const SteelParameters &steel, const CeramicParameters &ceramic);
+      /// @p expansion_from: with a value, the laws carry the thermal strain
+      /// α (T − T0) from that temperature T0 (Physics/Heat/Thermal
+      /// expansion); without, none.
+      LawTable(const SteelParameters        &steel,
+               const CeramicParameters      &ceramic,
+               const std::optional<double> &expansion_from = {});
 
       /// Index of the law of a cell (in the specimen or not) of grain @p grain.
       unsigned int
       law_index(const bool in_specimen, const unsigned int grain);
+
+      /**
+       * Give the anisotropic grains the residual eigenstrain of a cooling by
+       * @p temperature_change (K, negative when cooling) from a stress-free
+       * state: ε* = (α − ᾱ I) ΔT with α = diag(α_a, α_a, α_c) in the crystal
+       * frame and ᾱ = (2 α_a + α_c)/3 (solver/residual_stress.h: the
+       * aggregate's mean contraction is taken up by the reference
+       * configuration; the mismatch of each grain with it stays). Call
+       * before the first law_index().
+       */
+      void
+      set_residual_cooling(const double temperature_change);
+
+      /// The small-strain plane-strain stiffness of law @p index at F = I
+      /// (the elastic part for the steel).
+      const PlaneStrainStiffness &
+      small_strain_stiffness(const unsigned int index) const
+      {
+        return stiffness_of_law[index];
+      }
+
+      /// The eigenstress s* = 𝒞 : ε* of law @p index (zero without an
+      /// eigenstrain).
+      const PlaneStrainEigenstress &
+      eigenstress(const unsigned int index) const
+      {
+        return eigenstress_of_law[index];
+      }
 
       /// The label of every grain id (StackMesh::grain_label), by which an
       /// orientation file names its grains.
@@ -184,6 +224,12 @@ namespace GrainShear
     private:
       const CeramicParameters               ceramic;
       std::vector<std::unique_ptr<BulkLaw>> laws;
+      std::vector<PlaneStrainStiffness>     stiffness_of_law;
+      std::vector<PlaneStrainEigenstress>   eigenstress_of_law;
+      /// ΔT of set_residual_cooling() (K); 0: no residual eigenstrain.
+      double residual_cooling = 0.;
+      /// T0 of the thermal strains of the run, if they are on.
+      const std::optional<double> expansion_from;
       std::vector<GrainOrientation>         orientations;
       /// Orientation = file: the file's orientations, and each grain's label.
       std::map<std::uint64_t, GrainOrientation> orientation_of_label;

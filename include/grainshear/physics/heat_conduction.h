@@ -19,6 +19,9 @@ namespace GrainShear
       /// off: isothermal at the initial temperature (no plastic heating).
       std::string model               = "conduction";
       double      initial_temperature = 293.; ///< K, every body
+      /// Thermal strains α (T − T0) in the run, T0 the initial temperature
+      /// (the paper's laws have none: off by default).
+      bool thermal_expansion = false;
       /// Across intact grain boundaries: "perfect" (T continuous) or a
       /// conductance h in W/(m² K) (0: insulating, the former behaviour).
       std::string grain_boundary_conductance = "perfect";
