@@ -36,6 +36,8 @@
 #include <grainshear/geometry/stack.h>
 #include <grainshear/solver/residual_stress.h>
 
+#include <functional>
+
 #include "tests.h"
 
 using namespace dealii;
@@ -169,32 +171,68 @@ namespace
     tria.set_manifold(1, transfinite);
   }
 
+  /// The body of @p tria (free boundaries, refined @p refinements times),
+  /// uniform stiffness, the eigenstrain e0 in the cells whose centre
+  /// @p in_eigenstrained, solved with the DoFs of the nodes at @p held (x
+  /// and y) and @p held_x (x only) fixed.
+  struct EigenstrainProblem
+  {
+    EigenstrainProblem(parallel::distributed::Triangulation<2> &tria,
+                       const unsigned int                        refinements,
+                       const std::function<bool(const Point<2> &)> &in_eigenstrained,
+                       const Point<2>                           &held,
+                       const Point<2>                           &held_x)
+      : dofs(tria, 2)
+    {
+      free_boundaries(tria);
+      tria.refine_global(refinements);
+      dofs.reinit();
+      const unsigned int n = dofs.active_cells.size();
+      D.assign(n, stiffness());
+      s.resize(n);
+      for (unsigned int c = 0; c < n; ++c)
+        if (in_eigenstrained(dofs.active_cells[c]->center()))
+          s[c] = eigenstress(e0);
+      const auto fixed = node_dofs(dofs, held);
+      const auto fixed_x = node_dofs(dofs, held_x);
+      dofs.initialize_vector(u);
+      report = Solver::solve_residual_stress(dofs,
+                                             D,
+                                             s,
+                                             std::vector<bool>(n, true),
+                                             {fixed[0], fixed[1], fixed_x[0]},
+                                             nullptr,
+                                             Solver::ResidualStressParameters(),
+                                             u);
+    }
+
+    Physics::DofTables                             dofs;
+    std::vector<Materials::PlaneStrainStiffness>   D;
+    std::vector<Materials::PlaneStrainEigenstress> s;
+    Physics::VectorType                            u;
+    Solver::ResidualStressReport                   report;
+  };
+
   void
   eshelby(const unsigned int refinements)
   {
     const double a = 1e-6, b = 4e-6;
     parallel::distributed::Triangulation<2> tria(MPI_COMM_WORLD);
     make_inclusion_mesh(tria, a, b);
-    free_boundaries(tria);
-    tria.refine_global(refinements);
-    Physics::DofTables dofs(tria, 2);
-    dofs.reinit();
-
-    const unsigned int n = dofs.active_cells.size();
-    std::vector<Materials::PlaneStrainStiffness>   D(n, stiffness());
-    std::vector<Materials::PlaneStrainEigenstress> s(n);
-    for (unsigned int c = 0; c < n; ++c)
-      if (dofs.active_cells[c]->center().norm() < a)
-        s[c] = eigenstress(e0);
     // Rigid modes: the centre, and u_x at (0, b) (rotation); both are
     // zero in the exact (axisymmetric) solution.
-    const auto centre = node_dofs(dofs, Point<2>());
-    const auto top    = node_dofs(dofs, Point<2>(0., b));
-    Solver::ResidualStressParameters parameters;
-    Physics::VectorType              u;
-    dofs.initialize_vector(u);
-    const auto report = Solver::solve_residual_stress(
-      dofs, D, s, std::vector<bool>(n, true), {centre[0], centre[1], top[0]}, nullptr, parameters, u);
+    EigenstrainProblem problem(
+      tria,
+      refinements,
+      [&](const Point<2> &x) { return x.norm() < a; },
+      Point<2>(),
+      Point<2>(0., b));
+    const auto &dofs   = problem.dofs;
+    const auto &report = problem.report;
+    const auto &u      = problem.u;
+    const auto &D      = problem.D;
+    const auto &s      = problem.s;
+    const unsigned int n = dofs.active_cells.size();
 
     const double exact = -E * e0 / (2. * (1. - nu)) * (1. - a * a / (b * b));
     double       sum[2] = {0, 0}, area = 0, deviation = 0;
@@ -232,25 +270,18 @@ namespace
                                               {40, 2},
                                               Point<2>(-0.5 * L, 0.),
                                               Point<2>(0.5 * L, 2. * t));
-    free_boundaries(tria);
-    tria.refine_global(refinements);
-    Physics::DofTables dofs(tria, 2);
-    dofs.reinit();
-    const unsigned int n = dofs.active_cells.size();
-    std::vector<Materials::PlaneStrainStiffness>   D(n, stiffness());
-    std::vector<Materials::PlaneStrainEigenstress> s(n);
-    for (unsigned int c = 0; c < n; ++c)
-      if (dofs.active_cells[c]->center()[1] > t)
-        s[c] = eigenstress(e0);
     // The bottom centre held, and u_x of the top centre (rotation): zero
     // by symmetry.
-    const auto bottom = node_dofs(dofs, Point<2>(0., 0.));
-    const auto top    = node_dofs(dofs, Point<2>(0., 2. * t));
-    Solver::ResidualStressParameters parameters;
-    Physics::VectorType              u;
-    dofs.initialize_vector(u);
-    const auto report = Solver::solve_residual_stress(
-      dofs, D, s, std::vector<bool>(n, true), {bottom[0], bottom[1], top[0]}, nullptr, parameters, u);
+    EigenstrainProblem problem(
+      tria,
+      refinements,
+      [&](const Point<2> &x) { return x[1] > t; },
+      Point<2>(0., 0.),
+      Point<2>(0., 2. * t));
+    const auto &dofs   = problem.dofs;
+    const auto &report = problem.report;
+    const auto &u      = problem.u;
+    const auto  bottom = node_dofs(dofs, Point<2>(0., 0.));
 
     const double d     = 10e-6;
     const auto   probe = node_dofs(dofs, Point<2>(d, 0.));
