@@ -32,7 +32,6 @@
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/manifold_lib.h>
 #include <deal.II/grid/tria.h>
-
 #include <grainshear/geometry/stack.h>
 #include <grainshear/solver/residual_stress.h>
 
@@ -51,14 +50,16 @@ namespace
   stiffness()
   {
     return Materials::rotated_plane_strain_stiffness(
-      Materials::isotropic_stiffness(E, nu), Tensor<2, 3>(unit_symmetric_tensor<3>()));
+      Materials::isotropic_stiffness(E, nu),
+      Tensor<2, 3>(unit_symmetric_tensor<3>()));
   }
 
   Materials::PlaneStrainEigenstress
   eigenstress(const double e)
   {
     return Materials::rotated_eigenstress(Materials::isotropic_stiffness(E, nu),
-                                          Tensor<2, 3>(unit_symmetric_tensor<3>()),
+                                          Tensor<2, 3>(
+                                            unit_symmetric_tensor<3>()),
                                           {{e, e, e}});
   }
 
@@ -97,7 +98,9 @@ namespace
               const Materials::PlaneStrainStiffness   &D,
               const Materials::PlaneStrainEigenstress &s)
   {
-    FEValues<2> fe_values(dofs.fe, QGauss<2>(2), update_gradients | update_JxW_values);
+    FEValues<2> fe_values(dofs.fe,
+                          QGauss<2>(2),
+                          update_gradients | update_JxW_values);
     fe_values.reinit(dofs.active_cells[c]);
     std::vector<types::global_dof_index> idx(8);
     dofs.active_cells[c]->get_dof_indices(idx);
@@ -108,8 +111,9 @@ namespace
         std::array<double, 3> eps{};
         for (unsigned int i = 0; i < 8; ++i)
           {
-            const unsigned int comp = dofs.fe.system_to_component_index(i).first;
-            const auto g = fe_values.shape_grad_component(i, q, comp);
+            const unsigned int comp =
+              dofs.fe.system_to_component_index(i).first;
+            const auto   g  = fe_values.shape_grad_component(i, q, comp);
             const double ui = u(idx[i]);
             if (comp == 0)
               {
@@ -153,10 +157,11 @@ namespace
         for (const unsigned int f : cell->face_indices())
           {
             const auto   face = cell->face(f);
-            const double r0 = face->vertex(0).norm(), r1 = face->vertex(1).norm();
-            const bool on_circle = std::abs(r0 - r1) < 1e-9 * b &&
-                                   (std::abs(r0 - a) < 1e-9 * b ||
-                                    std::abs(r0 - b) < 1e-9 * b);
+            const double r0   = face->vertex(0).norm(),
+                         r1   = face->vertex(1).norm();
+            const bool on_circle =
+              std::abs(r0 - r1) < 1e-9 * b &&
+              (std::abs(r0 - a) < 1e-9 * b || std::abs(r0 - b) < 1e-9 * b);
             if (on_circle)
               face->set_manifold_id(0);
           }
@@ -177,11 +182,12 @@ namespace
   /// and y) and @p held_x (x only) fixed.
   struct EigenstrainProblem
   {
-    EigenstrainProblem(parallel::distributed::Triangulation<2> &tria,
-                       const unsigned int                        refinements,
-                       const std::function<bool(const Point<2> &)> &in_eigenstrained,
-                       const Point<2>                           &held,
-                       const Point<2>                           &held_x)
+    EigenstrainProblem(
+      parallel::distributed::Triangulation<2>     &tria,
+      const unsigned int                           refinements,
+      const std::function<bool(const Point<2> &)> &in_eigenstrained,
+      const Point<2>                              &held,
+      const Point<2>                              &held_x)
       : dofs(tria, 2)
     {
       free_boundaries(tria);
@@ -193,7 +199,7 @@ namespace
       for (unsigned int c = 0; c < n; ++c)
         if (in_eigenstrained(dofs.active_cells[c]->center()))
           s[c] = eigenstress(e0);
-      const auto fixed = node_dofs(dofs, held);
+      const auto fixed   = node_dofs(dofs, held);
       const auto fixed_x = node_dofs(dofs, held_x);
       dofs.initialize_vector(u);
       report = Solver::solve_residual_stress(dofs,
@@ -216,7 +222,7 @@ namespace
   void
   eshelby(const unsigned int refinements)
   {
-    const double a = 1e-6, b = 4e-6;
+    const double                            a = 1e-6, b = 4e-6;
     parallel::distributed::Triangulation<2> tria(MPI_COMM_WORLD);
     make_inclusion_mesh(tria, a, b);
     // Rigid modes: the centre, and u_x at (0, b) (rotation); both are
@@ -227,14 +233,14 @@ namespace
       [&](const Point<2> &x) { return x.norm() < a; },
       Point<2>(),
       Point<2>(0., b));
-    const auto &dofs   = problem.dofs;
-    const auto &report = problem.report;
-    const auto &u      = problem.u;
-    const auto &D      = problem.D;
-    const auto &s      = problem.s;
-    const unsigned int n = dofs.active_cells.size();
+    const auto        &dofs   = problem.dofs;
+    const auto        &report = problem.report;
+    const auto        &u      = problem.u;
+    const auto        &D      = problem.D;
+    const auto        &s      = problem.s;
+    const unsigned int n      = dofs.active_cells.size();
 
-    const double exact = -E * e0 / (2. * (1. - nu)) * (1. - a * a / (b * b));
+    const double exact  = -E * e0 / (2. * (1. - nu)) * (1. - a * a / (b * b));
     double       sum[2] = {0, 0}, area = 0, deviation = 0;
     for (unsigned int c = 0; c < n; ++c)
       if (dofs.active_cells[c]->center().norm() < a)
@@ -264,7 +270,7 @@ namespace
   void
   bimetal(const unsigned int refinements)
   {
-    const double t = 1e-6, L = 40e-6;
+    const double                            t = 1e-6, L = 40e-6;
     parallel::distributed::Triangulation<2> tria(MPI_COMM_WORLD);
     GridGenerator::subdivided_hyper_rectangle(tria,
                                               {40, 2},
@@ -286,9 +292,11 @@ namespace
     const double d     = 10e-6;
     const auto   probe = node_dofs(dofs, Point<2>(d, 0.));
     double       uy[2] = {-1e300, -1e300};
-    if (u.in_local_range(bottom[1]) || u.get_partitioner()->is_ghost_entry(bottom[1]))
+    if (u.in_local_range(bottom[1]) ||
+        u.get_partitioner()->is_ghost_entry(bottom[1]))
       uy[0] = u(bottom[1]);
-    if (u.in_local_range(probe[1]) || u.get_partitioner()->is_ghost_entry(probe[1]))
+    if (u.in_local_range(probe[1]) ||
+        u.get_partitioner()->is_ghost_entry(probe[1]))
       uy[1] = u(probe[1]);
     for (auto &x : uy)
       x = Utilities::MPI::max(x, MPI_COMM_WORLD);

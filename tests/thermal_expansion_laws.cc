@@ -21,7 +21,6 @@
 
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
-
 #include <grainshear/materials/anisotropic_hencky.h>
 #include <grainshear/materials/hencky_strain.h>
 #include <grainshear/materials/isotropic_hencky.h>
@@ -69,9 +68,9 @@ namespace
   Result
   scalar(const BulkLaw &law, const Tensor<2, 2> &F, const double T)
   {
-    Result                r;
-    double                Wp = 0;
-    std::vector<double>   old_state(law.n_state_variables()),
+    Result              r;
+    double              Wp = 0;
+    std::vector<double> old_state(law.n_state_variables()),
       new_state(law.n_state_variables());
     law.initialize_state(ArrayView<double>(old_state));
     BulkInput in;
@@ -96,7 +95,8 @@ namespace
   lanes(const BulkLaw &law, const Tensor<2, 2> &F, const double T)
   {
     const unsigned int  nv = law.n_state_variables();
-    std::vector<double> old_state(4 * nv + 1), new_state(LaneInput::width * 4 * nv + 1);
+    std::vector<double> old_state(4 * nv + 1),
+      new_state(LaneInput::width * 4 * nv + 1);
     for (unsigned int q = 0; q < 4; ++q)
       if (nv > 0)
         law.initialize_state(ArrayView<double>(old_state.data() + q * nv, nv));
@@ -133,14 +133,15 @@ namespace
     const Tensor<2, 2> F({{1.002, 0.0013}, {-0.0008, 0.9985}});
     const double       T = T0 + 300., h = 1.;
     const Result       r = scalar(law, F, T);
-    const double fd = (scalar(law, F, T + h).W - scalar(law, F, T - h).W) / (2 * h);
-    const Result l  = lanes(law, F, T);
+    const double       fd =
+      (scalar(law, F, T + h).W - scalar(law, F, T - h).W) / (2 * h);
+    const Result l       = lanes(law, F, T);
     const double scale_P = norm(r.P), scale_W = std::abs(r.W);
-    const double lane_error = std::max(
-      {norm(l.P - r.P) / scale_P,
-       std::abs(l.sigma_zz - r.sigma_zz) / scale_P,
-       std::abs(l.W - r.W) / scale_W,
-       std::abs(l.dWdT - r.dWdT) / std::abs(r.dWdT)});
+    const double lane_error =
+      std::max({norm(l.P - r.P) / scale_P,
+                std::abs(l.sigma_zz - r.sigma_zz) / scale_P,
+                std::abs(l.W - r.W) / scale_W,
+                std::abs(l.dWdT - r.dWdT) / std::abs(r.dWdT)});
     deallog << name << ": dW/dT = " << r.dWdT / 1e3
             << " kJ/m^3/K, central difference within 1e-7: "
             << (std::abs(r.dWdT - fd) < 1e-7 * std::abs(fd))
@@ -170,18 +171,17 @@ main()
   jp.expansion_reference_temperature = T0;
   const J2Thermoviscoplastic j2(jp);
 
-  const double       theta = alpha * dT;
-  const Tensor<2, 2> F_free =
-    stretch((1. + nu) * theta, (1. + nu) * theta, 0.);
-  const double J = determinant(F_free);
+  const double       theta  = alpha * dT;
+  const Tensor<2, 2> F_free = stretch((1. + nu) * theta, (1. + nu) * theta, 0.);
+  const double       J      = determinant(F_free);
   for (const auto &[name, law] :
        {std::make_pair("isotropic Hencky", static_cast<const BulkLaw *>(&iso)),
         std::make_pair("J2", static_cast<const BulkLaw *>(&j2))})
     {
       const Result r = scalar(*law, F_free, T0 + dT);
       deallog << name << ", free expansion: |P|/(E alpha dT) = "
-              << norm(r.P) / (E * theta) << " (< 1e-12: "
-              << (norm(r.P) < 1e-12 * E * theta)
+              << norm(r.P) / (E * theta)
+              << " (< 1e-12: " << (norm(r.P) < 1e-12 * E * theta)
               << "), sigma_zz J/(-E alpha dT) = "
               << r.sigma_zz * J / (-E * theta) << std::endl;
     }
@@ -192,8 +192,8 @@ main()
   std::mt19937                           rng(7);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   const Tensor<2, 3>                     R = grain_rotation(1, angle(rng));
-  const std::array<double, 3> alpha_c = {{8.3e-6, 8.3e-6, 9.1e-6}};
-  const ThermalEigenstress    thermal =
+  const std::array<double, 3>            alpha_c = {{8.3e-6, 8.3e-6, 9.1e-6}};
+  const ThermalEigenstress               thermal =
     rotated_thermal_eigenstress(crystal, R, {{0., 0., 0.}}, alpha_c, T0);
   const PlaneStrainStiffness D = rotated_plane_strain_stiffness(crystal, R);
   const AnisotropicHencky    grain(D, 3980., thermal);

@@ -35,13 +35,13 @@ namespace GrainShear
       // Intact grain boundaries: intrinsic ones with their own initial
       // stiffness, tied (extrinsic) ones as stiff springs.
       GrainBoundarySprings springs;
-      const auto extrinsic = with_cohesive ?
-                               std::make_shared<Materials::CohesiveExtrinsic>(
-                                 cohesive.law()) :
-                               nullptr;
+      const auto           extrinsic =
+        with_cohesive ?
+                    std::make_shared<Materials::CohesiveExtrinsic>(cohesive.law()) :
+                    nullptr;
       if (with_cohesive)
         {
-          springs.facets = &cohesive.facet_records();
+          springs.facets         = &cohesive.facet_records();
           const auto &facet_laws = cohesive.facet_laws();
           for (unsigned int k = 0; k < facet_laws.size(); ++k)
             {
@@ -63,14 +63,15 @@ namespace GrainShear
             return extrinsic->effective_traction(t_n, t_t);
           };
         }
-      residual_stress = solve_residual_stress(dofs,
-                                              stiffness,
-                                              eigenstress,
-                                              in_specimen,
-                                              translation_pin(dofs, in_specimen),
-                                              with_cohesive ? &springs : nullptr,
-                                              run_parameters.residual_stress,
-                                              u);
+      residual_stress =
+        solve_residual_stress(dofs,
+                              stiffness,
+                              eigenstress,
+                              in_specimen,
+                              translation_pin(dofs, in_specimen),
+                              with_cohesive ? &springs : nullptr,
+                              run_parameters.residual_stress,
+                              u);
 
       // What cracked in cooling starts the run failed (each rank marks
       // the points it computes).
@@ -78,7 +79,8 @@ namespace GrainShear
         {
           std::vector<std::uint64_t> released;
           for (const auto &part :
-               Utilities::MPI::all_gather(comm, residual_stress.released_facets))
+               Utilities::MPI::all_gather(comm,
+                                          residual_stress.released_facets))
             released.insert(released.end(), part.begin(), part.end());
           std::sort(released.begin(), released.end());
           cohesive.mark_failed(released, u);
@@ -123,8 +125,9 @@ namespace GrainShear
             max_kinetic = std::max(max_kinetic, row.kinetic_energy);
           figures.emplace_back("residual stress: stored energy, first (J/m)",
                                history_rows.front().stored_energy);
-          figures.emplace_back("residual stress: max E_kin / first stored energy",
-                               max_kinetic / history_rows.front().stored_energy);
+          figures.emplace_back(
+            "residual stress: max E_kin / first stored energy",
+            max_kinetic / history_rows.front().stored_energy);
         }
       return figures;
     }

@@ -10,7 +10,6 @@
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
-
 #include <grainshear/solver/residual_stress.h>
 
 #include <cmath>
@@ -92,8 +91,8 @@ namespace GrainShear
       /// Per spring point, what the rounds track.
       struct PointState
       {
-        bool   released = false;
-        bool   closed   = false; ///< released and its jump closes
+        bool   released    = false;
+        bool   closed      = false; ///< released and its jump closes
         double normal_jump = 0.;
       };
 
@@ -101,9 +100,9 @@ namespace GrainShear
       /// stiffnesses (kn, kt): w gᵀ Q g, g = (−N of side 0, +N of side 1).
       FullMatrix<double>
       point_matrix(const Physics::CohesiveForce::FacetRecord &r,
-                   const unsigned int                          e,
-                   const double                                kn,
-                   const double                                kt)
+                   const unsigned int                         e,
+                   const double                               kn,
+                   const double                               kt)
       {
         const Tensor<1, 2> n = r.normal;
         const Tensor<1, 2> t({-n[1], n[0]});
@@ -120,8 +119,9 @@ namespace GrainShear
                 for (unsigned int b = 0; b < 2; ++b)
                   for (unsigned int j = 0; j < 2; ++j)
                     {
-                      const double g  = (s == 0 ? -1. : 1.) * r.shape[e][s][a];
-                      const double g2 = (s2 == 0 ? -1. : 1.) * r.shape[e][s2][b];
+                      const double g = (s == 0 ? -1. : 1.) * r.shape[e][s][a];
+                      const double g2 =
+                        (s2 == 0 ? -1. : 1.) * r.shape[e][s2][b];
                       K(4 * s + 2 * a + i, 4 * s2 + 2 * b + j) =
                         w * g * g2 * Q[i][j];
                     }
@@ -144,7 +144,7 @@ namespace GrainShear
     translation_pin(const Physics::DofTables &dofs,
                     const std::vector<bool>  &in_body)
     {
-      const MPI_Comm comm = dofs.dof_handler.get_communicator();
+      const MPI_Comm          comm   = dofs.dof_handler.get_communicator();
       types::global_dof_index best_x = numbers::invalid_dof_index,
                               best_y = numbers::invalid_dof_index;
       for (unsigned int c = 0; c < dofs.active_cells.size(); ++c)
@@ -183,8 +183,8 @@ namespace GrainShear
     {
       const MPI_Comm     comm    = dofs.dof_handler.get_communicator();
       const unsigned int n_cells = dofs.active_cells.size();
-      AssertThrow(stiffness.size() == n_cells && eigenstress.size() == n_cells &&
-                    in_body.size() == n_cells,
+      AssertThrow(stiffness.size() == n_cells &&
+                    eigenstress.size() == n_cells && in_body.size() == n_cells,
                   ExcMessage("solve_residual_stress: one stiffness, "
                              "eigenstress and flag per owned cell."));
 
@@ -219,8 +219,7 @@ namespace GrainShear
           dofs.active_cells[c]->get_dof_indices(cell_dofs);
           constraints.add_entries_local_to_global(cell_dofs, dsp, false);
         }
-      const unsigned int n_local_facets =
-        springs ? springs->facets->size() : 0;
+      const unsigned int n_local_facets = springs ? springs->facets->size() : 0;
       for (unsigned int k = 0; k < n_local_facets; ++k)
         constraints.add_entries_local_to_global(
           facet_dofs((*springs->facets)[k]), dsp, false);
@@ -236,11 +235,11 @@ namespace GrainShear
                                             dofs.ghosts,
                                             comm);
 
-      const QGauss<2>    quadrature(2);
-      FEValues<2>        fe_values(dofs.fe,
+      const QGauss<2>           quadrature(2);
+      FEValues<2>               fe_values(dofs.fe,
                             quadrature,
                             update_gradients | update_JxW_values);
-      const unsigned int n_dofs = dofs.fe.n_dofs_per_cell();
+      const unsigned int        n_dofs = dofs.fe.n_dofs_per_cell();
       std::vector<unsigned int> component(n_dofs);
       for (unsigned int i = 0; i < n_dofs; ++i)
         component[i] = dofs.fe.system_to_component_index(i).first;
@@ -266,10 +265,12 @@ namespace GrainShear
               for (unsigned int q = 0; q < quadrature.size(); ++q)
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   {
-                    const auto bi =
-                      shape_strain(component[i], fe_values.shape_grad_component(i, q, component[i]));
+                    const auto bi = shape_strain(
+                      component[i],
+                      fe_values.shape_grad_component(i, q, component[i]));
                     const double JxW = fe_values.JxW(q);
-                    cell_rhs(i) += (bi[0] * s[0] + bi[1] * s[1] + bi[2] * s[2]) * JxW;
+                    cell_rhs(i) +=
+                      (bi[0] * s[0] + bi[1] * s[1] + bi[2] * s[2]) * JxW;
                     for (unsigned int j = 0; j < n_dofs; ++j)
                       {
                         const auto bj = shape_strain(
@@ -290,8 +291,8 @@ namespace GrainShear
               {
                 const PointState &p  = points[2 * k + e];
                 const auto       &kk = springs->stiffness[k];
-                const double      kn = (!p.released || p.closed) ? kk.normal : 0.;
-                const double      kt = p.released ? 0. : kk.tangential;
+                const double kn = (!p.released || p.closed) ? kk.normal : 0.;
+                const double kt = p.released ? 0. : kk.tangential;
                 constraints.distribute_local_to_global(
                   point_matrix((*springs->facets)[k], e, kn, kt),
                   facet_dofs((*springs->facets)[k]),
@@ -375,22 +376,21 @@ namespace GrainShear
                 }
             }
           if (round == 0)
-            report.n_overloaded_intact = Utilities::MPI::sum(n_overloaded, comm);
+            report.n_overloaded_intact =
+              Utilities::MPI::sum(n_overloaded, comm);
           if (parameters.release_rounds == 1 ||
               Utilities::MPI::sum(n_new, comm) == 0)
             break;
         }
       // Points released in the last round's check stay in the list (a
       // facet the last solve overloads is released in the run at once).
-      report.n_released =
-        Utilities::MPI::sum(static_cast<unsigned int>(
-                              report.released_facets.size()),
-                            comm);
+      report.n_released = Utilities::MPI::sum(
+        static_cast<unsigned int>(report.released_facets.size()), comm);
       report.n_facets = Utilities::MPI::sum(n_local_facets, comm);
 
       // Stresses of the body cells, small strain: σ = D ε − s*.
-      double volume = 0., mises_sq = 0., mises_max = 0.;
-      std::array<double, 4> integral{};
+      double                    volume = 0., mises_sq = 0., mises_max = 0.;
+      std::array<double, 4>     integral{};
       std::vector<Tensor<1, 2>> grad(4);
       for (unsigned int c = 0; c < n_cells; ++c)
         if (in_body[c])
@@ -414,10 +414,10 @@ namespace GrainShear
                 const auto &D = stiffness[c];
                 const auto &s = eigenstress[c];
                 for (unsigned int a = 0; a < 3; ++a)
-                  cell_stress[a] += (D.in_plane[a][0] * eps[0] +
-                                     D.in_plane[a][1] * eps[1] +
-                                     D.in_plane[a][2] * eps[2] - s.in_plane[a]) *
-                                    fe_values.JxW(q);
+                  cell_stress[a] +=
+                    (D.in_plane[a][0] * eps[0] + D.in_plane[a][1] * eps[1] +
+                     D.in_plane[a][2] * eps[2] - s.in_plane[a]) *
+                    fe_values.JxW(q);
                 cell_stress[3] += (D.zz_row[0] * eps[0] + D.zz_row[1] * eps[1] +
                                    D.zz_row[2] * eps[2] - s.zz) *
                                   fe_values.JxW(q);
@@ -440,7 +440,8 @@ namespace GrainShear
       volume = Utilities::MPI::sum(volume, comm);
       for (unsigned int a = 0; a < 4; ++a)
         report.mean_stress[a] = Utilities::MPI::sum(integral[a], comm) / volume;
-      report.rms_von_mises = std::sqrt(Utilities::MPI::sum(mises_sq, comm) / volume);
+      report.rms_von_mises =
+        std::sqrt(Utilities::MPI::sum(mises_sq, comm) / volume);
       report.max_von_mises = Utilities::MPI::max(mises_max, comm);
 
       // Into the dynamic run's layout: every owned entry (periodic slaves

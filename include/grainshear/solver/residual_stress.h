@@ -33,8 +33,8 @@ namespace GrainShear
       /// Stiffness of a tied (extrinsic) grain-boundary point in the
       /// static problem, × E/l (E the grain-boundary Young's modulus, l
       /// the facet length).
-      double tie_stiffness_factor = 1e2;
-      double tolerance            = 1e-10; ///< CG: ‖r‖ ≤ tolerance ‖f‖
+      double       tie_stiffness_factor = 1e2;
+      double       tolerance = 1e-10; ///< CG: ‖r‖ ≤ tolerance ‖f‖
       unsigned int max_iterations = 2000;
       /// Rounds of releasing the grain boundaries whose traction reaches
       /// their strength and solving again.
@@ -52,11 +52,10 @@ namespace GrainShear
      */
     struct GrainBoundarySprings
     {
-      const std::vector<Physics::CohesiveForce::FacetRecord> *facets =
-        nullptr;
+      const std::vector<Physics::CohesiveForce::FacetRecord> *facets = nullptr;
       /// Per facet: the intact stiffnesses (Pa/m) and the strength T_max (Pa).
       std::vector<Materials::CohesiveTriangular::Stiffness> stiffness;
-      std::vector<double>                                    max_traction;
+      std::vector<double>                                   max_traction;
       /// The effective traction of (T_n, T_t) that the strength bounds.
       std::function<double(double, double)> effective_traction;
     };
