@@ -15,6 +15,11 @@
 // stored energy = ψ·10 µm, dissipated = D·10 µm; the stiffness limit with
 // unit masses: ω² = 2 k_n l (l the facet length, all equal here, k_t = k_n
 // for ξ = r = 1) and k_n h/E = T_max²/(2 λ_cr G_IC) h/E.
+// Last, CohesiveForce with a law it does not know, given through the
+// Materials::CohesiveLaw interface (a linear spring T = k [[u]] with k
+// proportional to the facet's T_max, defined here): force on B = −k (a, b) H
+// (closed form), stored energy ½ k |[[u]]|² H, nothing dissipated; the
+// stiffness limit ω² = 2 k l with unit masses.
 
 #include <deal.II/distributed/tria.h>
 #include <deal.II/grid/grid_tools.h>
@@ -31,6 +36,82 @@
 
 using namespace dealii;
 using namespace GrainShear;
+
+namespace
+{
+  /// A reversible linear spring, T = k [[u]], k = T_max per 1 nm: no
+  /// damage, one history value (the largest opening seen, to check that the
+  /// physics keeps the law's own history).
+  class LinearSpring : public Materials::CohesiveLaw
+  {
+  public:
+    std::string
+    description() const override
+    {
+      return "linear spring";
+    }
+    Activation
+    activation() const override
+    {
+      return Activation::intrinsic;
+    }
+    Facet
+    facet(const Materials::FacetStrength &strength) const override
+    {
+      return {strength.max_traction, 1e-9, 1., false};
+    }
+    double
+    fracture_energy(const double) const override
+    {
+      return 0.;
+    }
+    Stiffness
+    initial_stiffness(const Facet &facet) const override
+    {
+      return {facet.max_traction / facet.critical_opening,
+              facet.max_traction / facet.critical_opening};
+    }
+    unsigned int
+    n_state_variables() const override
+    {
+      return 1;
+    }
+    void
+    initialize_state(double *state) const override
+    {
+      state[0] = 0.;
+    }
+    void
+    update(const Facet  &facet,
+           const Input  &in,
+           const double *old,
+           double       *now,
+           Output       &out,
+           const double) const override
+    {
+      const double k          = initial_stiffness(facet).normal;
+      now[0]                  = std::max(old[0], in.opening);
+      out                     = Output();
+      out.normal_traction     = k * in.opening;
+      out.tangential_traction = k * in.slip;
+      out.stored_energy =
+        0.5 * k * (in.opening * in.opening + in.slip * in.slip);
+    }
+    bool
+    failed(const double *) const override
+    {
+      return false;
+    }
+    PointSummary
+    summary(const Facet &, const double *state) const override
+    {
+      return {0., state[0], Status::intact};
+    }
+    void
+    mark_failed(const Input &, double *) const override
+    {}
+  };
+} // namespace
 
 int
 main(int argc, char **argv)
@@ -251,5 +332,43 @@ main(int argc, char **argv)
               std::abs(limit.where[0] - 15e-6) < 1e-12)
           << ", k_n h/E " << limit.stiffness_ratio << " (closed form "
           << k_n * h / law_prm.youngs_modulus << ")" << std::endl;
+
+  // 5. A law CohesiveForce does not know, through Materials::CohesiveLaw.
+  {
+    Physics::CohesiveForce spring;
+    spring.collect(dofs, grain);
+    spring.reinit(dofs, std::make_shared<const LinearSpring>(), strength);
+    Physics::VectorType f_spring;
+    dofs.initialize_vector(f_spring);
+    const auto spring_sums = spring.add_forces(u, f_spring);
+    f_spring.compress(VectorOperation::add);
+    Tensor<1, 2>      F;
+    std::vector<bool> seen_spring(n_owned, false);
+    for (unsigned int k = 0; k < dofs.active_cells.size(); ++k)
+      for (unsigned int v = 0; v < 4; ++v)
+        for (unsigned int d = 0; d < 2; ++d)
+          {
+            const unsigned int i = dofs.index(k, v, d);
+            if (i < n_owned && !seen_spring[i] && grain_of_local[i] == int(B))
+              {
+                seen_spring[i] = true;
+                F[d] += f_spring.local_element(i);
+              }
+          }
+    F = Utilities::MPI::sum(F, comm);
+    const double k_spring = strength.max_traction / 1e-9;
+    const double stored_spring =
+      Utilities::MPI::sum(spring_sums.stored_energy, comm);
+    const auto spring_limit =
+      spring.stiffness_limit(mass, h, law_prm.youngs_modulus);
+    deallog << "linear spring law: force on B / (k a H) " << F[0] / (k_spring * a * H)
+            << ' ' << F[1] / (k_spring * a * H) << " (expected -1 -0.5), "
+            << "stored / (k |[[u]]|^2 H / 2) "
+            << stored_spring / (0.5 * k_spring * (a * a + b * b) * H)
+            << ", dissipated "
+            << Utilities::MPI::sum(spring_sums.dissipated_energy, comm)
+            << ", omega^2 / (2 k l) "
+            << spring_limit.omega_squared / (2 * k_spring * l) << std::endl;
+  }
   deallog << "OK" << std::endl;
 }

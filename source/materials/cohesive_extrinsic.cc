@@ -180,5 +180,84 @@ namespace GrainShear
                                    CohesiveTriangular::Status::softening :
                                    CohesiveTriangular::Status::intact);
     }
+
+    std::string
+    CohesiveExtrinsic::description() const
+    {
+      return "extrinsic (tied until T_max, then Eqs. 1-2 with lambda_cr -> "
+             "0): " +
+             law.description();
+    }
+
+    void
+    CohesiveExtrinsic::update(const Facet  &facet,
+                              const Input  &in,
+                              const double *old,
+                              double       *now,
+                              Output       &out,
+                              const double  penalty_stiffness) const
+    {
+      State next;
+      update(facet, in, load<State>(old), next, out, penalty_stiffness);
+      store(next, now);
+    }
+
+    bool
+    CohesiveExtrinsic::failed(const double *state) const
+    {
+      return load<State>(state).mode == Mode::failed;
+    }
+
+    bool
+    CohesiveExtrinsic::tied(const double *state) const
+    {
+      return load<State>(state).mode == Mode::tied;
+    }
+
+    CohesiveLaw::PointSummary
+    CohesiveExtrinsic::summary(const Facet &facet, const double *state) const
+    {
+      const State  s    = load<State>(state);
+      const double G_IC = 0.5 * facet.max_traction * facet.critical_opening;
+      return {(dissipated_energy(G_IC, s.lambda_max) - s.returned_energy) / G_IC,
+              s.lambda_max,
+              s.mode == Mode::failed ? Status::failed :
+              s.lambda_max > 0.      ? Status::softening :
+                                       Status::intact};
+    }
+
+    void
+    CohesiveExtrinsic::mark_failed(const Input &jump, double *state) const
+    {
+      (void)jump;
+      State s      = load<State>(state);
+      s.lambda_max = 1.;
+      s.mode       = Mode::failed;
+      store(s, state);
+    }
+
+    bool
+    CohesiveExtrinsic::release(const Facet  &facet,
+                               const Input  &jump,
+                               const double  normal_traction,
+                               const double  tangential_traction,
+                               double       *state) const
+    {
+      State      s        = load<State>(state);
+      const bool released = release(
+        facet, jump, normal_traction, tangential_traction, s);
+      if (released)
+        store(s, state);
+      return released;
+    }
+
+    std::unique_ptr<const CohesiveLaw>
+    make_cohesive_law(const CohesiveTriangular::Parameters &parameters)
+    {
+      const CohesiveTriangular intrinsic(parameters);
+      if (parameters.activation == CohesiveLaw::Activation::extrinsic)
+        return std::make_unique<const CohesiveExtrinsic>(intrinsic);
+      return std::make_unique<const CohesiveTriangular>(intrinsic);
+    }
   } // namespace Materials
 } // namespace GrainShear

@@ -330,5 +330,45 @@ namespace GrainShear
         << " GPa, nu = " << parameters.poisson_ratio;
       return s.str();
     }
+
+    void
+    CohesiveTriangular::update(const Facet  &facet,
+                               const Input  &in,
+                               const double *old,
+                               double       *now,
+                               Output       &out,
+                               const double  penalty_stiffness) const
+    {
+      (void)penalty_stiffness;
+      State next;
+      update(facet, in, load<State>(old), next, out);
+      store(next, now);
+    }
+
+    bool
+    CohesiveTriangular::failed(const double *state) const
+    {
+      return load<State>(state).lambda_max >= 1.;
+    }
+
+    CohesiveLaw::PointSummary
+    CohesiveTriangular::summary(const Facet &facet, const double *state) const
+    {
+      const State  s    = load<State>(state);
+      const double G_IC = 0.5 * facet.max_traction * facet.critical_opening;
+      const Status status = s.lambda_max >= 1. ? Status::failed :
+                            s.lambda_max > facet.lambda_cr ? Status::softening :
+                                                             Status::intact;
+      return {s.dissipated_energy / G_IC, s.lambda_max, status};
+    }
+
+    void
+    CohesiveTriangular::mark_failed(const Input &jump, double *state) const
+    {
+      State s         = load<State>(state);
+      s.lambda_max    = 1.;
+      s.friction_slip = jump.slip;
+      store(s, state);
+    }
   } // namespace Materials
 } // namespace GrainShear

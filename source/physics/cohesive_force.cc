@@ -6,6 +6,7 @@
 #include <grainshear/geometry/polycrystal.h>
 #include <grainshear/geometry/stack.h>
 #include <grainshear/physics/cohesive_force.h>
+#include <grainshear/materials/cohesive_extrinsic.h>
 #include <grainshear/physics/facet_kinematics.h>
 
 #include <algorithm>
@@ -24,7 +25,7 @@ namespace GrainShear
   {
     namespace
     {
-      using Materials::CohesiveTriangular;
+      using Materials::CohesiveLaw;
 
       using Geometry::CoarseFace;
       using CoarsePair = Geometry::CoarseGrainBoundaryPair;
@@ -58,17 +59,6 @@ namespace GrainShear
         double                                  t0, t1;
         std::array<types::global_dof_index, 4> dofs; // [node][component]
       };
-
-      CohesiveTriangular::Status
-      status_of(const CohesiveTriangular::State &s,
-                const CohesiveTriangular::Facet &f)
-      {
-        if (s.lambda_max >= 1.)
-          return CohesiveTriangular::Status::failed;
-        if (s.lambda_max > f.lambda_cr)
-          return CohesiveTriangular::Status::softening;
-        return CohesiveTriangular::Status::intact;
-      }
     } // namespace
 
     std::vector<types::global_dof_index>
@@ -280,8 +270,18 @@ namespace GrainShear
       const Materials::FacetStrengthSampler::Parameters &strength,
       const std::vector<std::uint64_t>                  &grain_label)
     {
+      reinit(dofs, Materials::make_cohesive_law(law), strength, grain_label);
+    }
+
+    void
+    CohesiveForce::reinit(
+      const DofTables                                   &dofs,
+      std::shared_ptr<const Materials::CohesiveLaw>      law,
+      const Materials::FacetStrengthSampler::Parameters &strength,
+      const std::vector<std::uint64_t>                  &grain_label)
+    {
       dof_tables   = &dofs;
-      cohesive_law = std::make_unique<const CohesiveTriangular>(law);
+      cohesive_law = std::move(law);
       const Materials::FacetStrengthSampler sampler(strength);
       const unsigned int                    n = facets.size();
       facet_law.resize(n);
@@ -311,7 +311,10 @@ namespace GrainShear
           geo[5]      = rec.normal[1];
           geo[6]      = 0.5 * rec.length; // Lobatto weight
         }
-      state_old.assign(2 * n, CohesiveTriangular::State());
+      n_state = cohesive_law->n_state_variables();
+      state_old.resize(2 * n * n_state);
+      for (unsigned int q = 0; q < 2 * n; ++q)
+        cohesive_law->initialize_state(&state_old[n_state * q]);
       state_new = state_old;
     }
 
@@ -327,6 +330,10 @@ namespace GrainShear
     CohesiveForce::Sums
     CohesiveForce::add_forces(const VectorType &u, VectorType &f)
     {
+      AssertThrow(cohesive_law->activation() ==
+                    Materials::CohesiveLaw::Activation::intrinsic,
+                  ExcMessage("CohesiveForce carries intrinsic grain-boundary "
+                             "laws; an extrinsic one is GrainBoundaryTies'."));
       Sums               sums;
       const unsigned int n = facet_law.size();
       double             uk[8];
@@ -343,17 +350,21 @@ namespace GrainShear
           unsigned int status = 0;
           for (unsigned int e = 0; e < 2; ++e)
             {
-              CohesiveTriangular::Input in;
+              CohesiveLaw::Input in;
               in.opening = kin.jump[e] * kin.n;
               in.slip    = kin.jump[e] * kin.t;
-              CohesiveTriangular::Output out;
-              cohesive_law->update(
-                facet_law[k], in, state_old[2 * k + e], state_new[2 * k + e], out);
+              CohesiveLaw::Output out;
+              const unsigned int  q = 2 * k + e;
+              cohesive_law->update(facet_law[k],
+                                   in,
+                                   &state_old[n_state * q],
+                                   &state_new[n_state * q],
+                                   out,
+                                   0.);
               // A failed point left to the crack-face contact carries
               // nothing: no penalty, no friction, nothing stored.
               const bool free =
-                failed_points_free &&
-                out.status == CohesiveTriangular::Status::failed;
+                failed_points_free && out.status == CohesiveLaw::Status::failed;
               if (!free)
                 {
                   const Tensor<1, 2> T = (out.normal_traction * w) * kin.n +
@@ -369,9 +380,9 @@ namespace GrainShear
                   sums.friction_work += out.friction_work * w;
                 }
               sums.dissipated_energy += out.dissipated_energy * w;
-              if (out.status == CohesiveTriangular::Status::softening)
+              if (out.status == CohesiveLaw::Status::softening)
                 sums.softening_length += w;
-              else if (out.status == CohesiveTriangular::Status::failed)
+              else if (out.status == CohesiveLaw::Status::failed)
                 sums.failed_length += w;
               status = std::max(status, static_cast<unsigned int>(out.status));
             }
@@ -397,10 +408,12 @@ namespace GrainShear
             facet_kinematics(uk, &shape[8 * k], &geometry[7 * k], kin);
             for (unsigned int e = 0; e < 2; ++e)
               {
-                auto &s         = state_old[2 * k + e];
-                s.lambda_max    = 1.;
-                s.friction_slip = kin.jump[e] * kin.t;
-                state_new[2 * k + e] = s;
+                CohesiveLaw::Input jump;
+                jump.opening    = kin.jump[e] * kin.n;
+                jump.slip       = kin.jump[e] * kin.t;
+                double *state   = &state_old[n_state * (2 * k + e)];
+                cohesive_law->mark_failed(jump, state);
+                std::copy(state, state + n_state, &state_new[n_state * (2 * k + e)]);
               }
           }
     }
@@ -408,9 +421,9 @@ namespace GrainShear
     void
     CohesiveForce::append_new_failures(std::vector<std::uint64_t> &ids)
     {
-      reported.resize(state_old.size(), 0);
-      for (unsigned int q = 0; q < state_old.size(); ++q)
-        if (!reported[q] && state_old[q].lambda_max >= 1.)
+      reported.resize(n_points(), 0);
+      for (unsigned int q = 0; q < n_points(); ++q)
+        if (!reported[q] && cohesive_law->failed(&state_old[n_state * q]))
           {
             reported[q] = 1;
             ids.push_back(facets[q / 2].facet_id);
@@ -420,8 +433,8 @@ namespace GrainShear
     void
     CohesiveForce::append_failed(std::vector<std::uint64_t> &ids) const
     {
-      for (unsigned int q = 0; q < state_old.size(); ++q)
-        if (state_old[q].lambda_max >= 1.)
+      for (unsigned int q = 0; q < n_points(); ++q)
+        if (cohesive_law->failed(&state_old[n_state * q]))
           ids.push_back(facets[q / 2].facet_id);
     }
 
@@ -429,10 +442,12 @@ namespace GrainShear
     CohesiveForce::save_state(StateRecords &records) const
     {
       std::vector<double> values;
-      for (unsigned int q = 0; q < state_old.size(); ++q)
+      for (unsigned int q = 0; q < n_points(); ++q)
         {
           values.assign(1, q < reported.size() ? reported[q] : 0);
-          StateRecords::append(values, state_old[q]);
+          values.insert(values.end(),
+                        &state_old[n_state * q],
+                        &state_old[n_state * (q + 1)]);
           records.put(StateRecords::point_key(facets[q / 2].facet_id, q % 2),
                       values);
         }
@@ -442,18 +457,17 @@ namespace GrainShear
     void
     CohesiveForce::load_state(const StateRecords &records)
     {
-      using State = Materials::CohesiveTriangular::State;
-      reported.assign(state_old.size(), 0);
-      for (unsigned int q = 0; q < state_old.size(); ++q)
+      reported.assign(n_points(), 0);
+      for (unsigned int q = 0; q < n_points(); ++q)
         {
           const double *from =
             records
               .get(StateRecords::point_key(facets[q / 2].facet_id, q % 2),
-                   1 + StateRecords::n_doubles<State>())
+                   1 + n_state)
               .data();
-          reported[q]  = *from++ > 0;
-          state_old[q] = StateRecords::extract<State>(from);
-          state_new[q] = state_old[q];
+          reported[q] = *from++ > 0;
+          std::copy(from, from + n_state, &state_old[n_state * q]);
+          std::copy(from, from + n_state, &state_new[n_state * q]);
         }
       pvd_entries = records.get_file_list("crack pattern files");
     }
@@ -563,25 +577,23 @@ namespace GrainShear
             uk[i] = u.local_element(indices[8 * k + i]);
           const double *geo = &geometry[7 * k];
           facet_kinematics(uk, &shape[8 * k], geo, kin);
-          const double G_IC =
-            0.5 * facet_law[k].max_traction * facet_law[k].critical_opening;
           mine.push_back(double(facets[k].facet_id));
           mine.push_back(facets[k].grain[0]);
           mine.push_back(facets[k].grain[1]);
           for (unsigned int e = 0; e < 2; ++e)
             {
-              const auto &s = state_old[2 * k + e];
+              const auto s = cohesive_law->summary(
+                facet_law[k], &state_old[n_state * (2 * k + e)]);
               mine.insert(mine.end(),
                           {geo[2 * e],
                            geo[2 * e + 1],
                            kin.mid[e][0],
                            kin.mid[e][1],
-                           s.dissipated_energy / G_IC,
+                           s.damage,
                            s.lambda_max,
                            kin.jump[e] * kin.n,
                            kin.jump[e] * kin.t,
-                           double(static_cast<unsigned int>(
-                             status_of(s, facet_law[k])))});
+                           double(static_cast<unsigned int>(s.status))});
             }
         }
       std::vector<std::vector<double>> all =

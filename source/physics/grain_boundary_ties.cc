@@ -15,8 +15,7 @@ namespace GrainShear
   {
     namespace
     {
-      using Materials::CohesiveExtrinsic;
-      using Materials::CohesiveTriangular;
+      using Materials::CohesiveLaw;
 
       /// Doubles per facet in collect()'s exchange: id, 8 DoFs, 8 shape
       /// values, 7 geometry values.
@@ -292,10 +291,30 @@ namespace GrainShear
       const double                                       time_step,
       const std::vector<std::uint64_t>                  &grain_label)
     {
+      reinit(dofs,
+             Materials::make_cohesive_law(law),
+             strength,
+             mass,
+             time_step,
+             grain_label);
+    }
+
+    void
+    GrainBoundaryTies::reinit(
+      const DofTables                                   &dofs,
+      std::shared_ptr<const Materials::CohesiveLaw>      law,
+      const Materials::FacetStrengthSampler::Parameters &strength,
+      const VectorType                                  &mass,
+      const double                                       time_step,
+      const std::vector<std::uint64_t>                  &grain_label)
+    {
       AssertThrow(time_step > 0., ExcMessage("GrainBoundaryTies: need dt > 0."));
-      dof_tables    = &dofs;
-      cohesive_law  = std::make_unique<const CohesiveTriangular>(law);
-      extrinsic_law = std::make_unique<const CohesiveExtrinsic>(*cohesive_law);
+      AssertThrow(law->activation() == CohesiveLaw::Activation::extrinsic,
+                  ExcMessage("GrainBoundaryTies carries extrinsic grain-"
+                             "boundary laws; an intrinsic one is "
+                             "CohesiveForce's."));
+      dof_tables   = &dofs;
+      cohesive_law = std::move(law);
       const Materials::FacetStrengthSampler sampler(strength);
 
       facet_law.resize(facets.size());
@@ -341,8 +360,19 @@ namespace GrainShear
           p.penalty = 1. / (time_step * time_step * r);
         }
 
-      state_old.assign(points.size(), CohesiveExtrinsic::State());
+      n_state = cohesive_law->n_state_variables();
+      AssertThrow(n_state <= CohesiveLaw::max_state_variables,
+                  ExcMessage("GrainBoundaryTies: the law's history is larger "
+                             "than CohesiveLaw::max_state_variables."));
+      state_old.resize(points.size() * n_state);
+      tied_old.resize(points.size());
+      for (unsigned int q = 0; q < points.size(); ++q)
+        {
+          cohesive_law->initialize_state(&state_old[n_state * q]);
+          tied_old[q] = cohesive_law->tied(&state_old[n_state * q]);
+        }
       state_new = state_old;
+      tied_new  = tied_old;
       reported_tied.assign(points.size(), 1);
       label.assign(members.size(), 0);
       unsigned int largest = 1;
@@ -368,7 +398,7 @@ namespace GrainShear
       for (unsigned int j = point_offsets[c]; j < point_offsets[c + 1]; ++j)
         {
           const unsigned int q = cluster_points[j];
-          if (state_old[q].mode != CohesiveExtrinsic::Mode::tied)
+          if (!tied_old[q])
             continue;
           const Point       &p    = points[q];
           const unsigned int keep = label[p.node[0]], drop = label[p.node[1]];
@@ -408,9 +438,7 @@ namespace GrainShear
           for (unsigned int j = point_offsets[c]; j < point_offsets[c + 1]; ++j)
             {
               const Point &p = points[cluster_points[j]];
-              if (state_old[cluster_points[j]].mode !=
-                    CohesiveExtrinsic::Mode::tied ||
-                  label[p.node[0]] != m)
+              if (!tied_old[cluster_points[j]] || label[p.node[0]] != m)
                 continue;
               const unsigned int a = group_position[p.node[0]];
               const unsigned int b = group_position[p.node[1]];
@@ -457,7 +485,9 @@ namespace GrainShear
             values.insert(values.end(),
                           members[node].tie_force,
                           members[node].tie_force + 2);
-          StateRecords::append(values, state_old[q]);
+          values.insert(values.end(),
+                        &state_old[n_state * q],
+                        &state_old[n_state * (q + 1)]);
           records.put(StateRecords::point_key(facets[p.facet].facet_id, p.e),
                       values);
         }
@@ -467,7 +497,6 @@ namespace GrainShear
     void
     GrainBoundaryTies::load_state(const StateRecords &records)
     {
-      using State = CohesiveExtrinsic::State;
       reported.assign(points.size(), 0);
       for (unsigned int q = 0; q < points.size(); ++q)
         {
@@ -475,14 +504,15 @@ namespace GrainShear
           const double *from =
             records
               .get(StateRecords::point_key(facets[p.facet].facet_id, p.e),
-                   5 + StateRecords::n_doubles<State>())
+                   5 + n_state)
               .data();
           reported[q] = *from++ > 0;
           for (const unsigned int node : p.node)
             for (unsigned int c = 0; c < 2; ++c)
               members[node].tie_force[c] = *from++;
-          state_old[q] = StateRecords::extract<State>(from);
-          state_new[q] = state_old[q];
+          std::copy(from, from + n_state, &state_old[n_state * q]);
+          tied_old[q] = cohesive_law->tied(&state_old[n_state * q]);
+          keep_state(q);
         }
       retie_dissipation = records.get_sum("retie dissipation");
       // The crack-face contact rebuilds its groups from all-tied.
@@ -497,11 +527,20 @@ namespace GrainShear
                                facet_ids.end(),
                                facets[points[q].facet].facet_id))
           {
-            auto &s      = state_old[q];
-            s.lambda_max = 1.;
-            s.mode       = CohesiveExtrinsic::Mode::failed;
-            state_new[q] = s;
+            cohesive_law->mark_failed(CohesiveLaw::Input(),
+                                      &state_old[n_state * q]);
+            tied_old[q] = cohesive_law->tied(&state_old[n_state * q]);
+            keep_state(q);
           }
+    }
+
+    void
+    GrainBoundaryTies::keep_state(const unsigned int q)
+    {
+      std::copy(&state_old[n_state * q],
+                &state_old[n_state * (q + 1)],
+                &state_new[n_state * q]);
+      tied_new[q] = tied_old[q];
     }
 
     void
@@ -578,26 +617,25 @@ namespace GrainShear
     CohesiveForce::Sums
     GrainBoundaryTies::add_forces(const VectorType &u, VectorType &f)
     {
-      using Mode = CohesiveExtrinsic::Mode;
       CohesiveForce::Sums sums;
       double              uk[8];
       FacetKinematics     kin;
       const unsigned int  n_clusters = cluster_offsets.size() - 1;
       // A point's energies and state counts.
-      const auto account = [&sums](const CohesiveTriangular::Output &out,
-                                   const Point                      &p) {
+      const auto account = [&sums](const CohesiveLaw::Output &out,
+                                   const Point               &p) {
         const double w = p.weight;
         sums.stored_energy += out.stored_energy * w;
         sums.dissipated_energy += out.dissipated_energy * w;
         sums.friction_work += out.friction_work * w;
-        if (out.status == CohesiveTriangular::Status::softening)
+        if (out.status == CohesiveLaw::Status::softening)
           sums.softening_length += w;
-        else if (out.status == CohesiveTriangular::Status::failed)
+        else if (out.status == CohesiveLaw::Status::failed)
           sums.failed_length += w;
         if (p.e == 0)
           {
-            sums.n_softening += out.status == CohesiveTriangular::Status::softening;
-            sums.n_failed += out.status == CohesiveTriangular::Status::failed;
+            sums.n_softening += out.status == CohesiveLaw::Status::softening;
+            sums.n_failed += out.status == CohesiveLaw::Status::failed;
           }
       };
       for (unsigned int c = 0; c < n_clusters; ++c)
@@ -611,48 +649,51 @@ namespace GrainShear
               const unsigned int *idx = &facet_indices[8 * p.facet];
               const double       *N   = facets[p.facet].shape.data();
               const double       *geo = facets[p.facet].geometry.data();
-              CohesiveExtrinsic::State start = state_old[q];
-              CohesiveTriangular::Output out;
+              const auto &facet = facet_law[p.facet];
+              double     *now   = &state_new[n_state * q];
+              double      start[CohesiveLaw::max_state_variables];
+              std::copy(&state_old[n_state * q],
+                        &state_old[n_state * (q + 1)],
+                        start);
+              CohesiveLaw::Output out;
               // The tie traction of a tied point: its share of the group's
               // tie forces (distribute_tie_forces()).
               Tensor<1, 2> T;
-              if (start.mode == Mode::tied)
+              if (tied_old[q])
                 for (unsigned int comp = 0; comp < 2; ++comp)
                   T[comp] = potential[2 * p.node[0] + comp] -
                             potential[2 * p.node[1] + comp];
-              if (start.mode == Mode::tied &&
-                  extrinsic_law->holds(facet_law[p.facet], start, T.norm()))
+              if (tied_old[q] && cohesive_law->holds(facet, start, T.norm()))
                 {
                   // Far from release in any direction: the point stays tied
                   // and carries nothing. update() of a tied point reads no
                   // jump, so skipping the kinematics changes no bit.
-                  extrinsic_law->update(facet_law[p.facet],
-                                        CohesiveTriangular::Input(),
-                                        start,
-                                        state_new[q],
-                                        out,
-                                        p.penalty);
+                  cohesive_law->update(
+                    facet, CohesiveLaw::Input(), start, now, out, p.penalty);
+                  tied_new[q] = cohesive_law->tied(now);
                   account(out, p);
                   continue;
                 }
               for (unsigned int i = 0; i < 8; ++i)
                 uk[i] = u.local_element(idx[i]);
               facet_kinematics(uk, N, geo, kin);
-              CohesiveTriangular::Input in;
+              CohesiveLaw::Input in;
               in.opening = kin.jump[p.e] * kin.n;
               in.slip    = kin.jump[p.e] * kin.t;
-              if (start.mode == Mode::tied)
-                extrinsic_law->release(facet_law[p.facet], in, T * kin.n, T * kin.t, start);
-              extrinsic_law->update(
-                facet_law[p.facet], in, start, state_new[q], out, p.penalty);
-              if (start.mode == Mode::opening && state_new[q].mode == Mode::tied)
+              if (tied_old[q])
+                cohesive_law->release(facet, in, T * kin.n, T * kin.t, start);
+              cohesive_law->update(facet, in, start, now, out, p.penalty);
+              tied_new[q] = cohesive_law->tied(now);
+              // An opening point (released, not failed) tied again.
+              if (tied_new[q] && !cohesive_law->tied(start) &&
+                  !cohesive_law->failed(start))
                 retied[c] = 1;
 
               const double w = p.weight;
               // A failed point left to the crack-face contact carries
               // nothing (CohesiveForce::set_failed_points_free()).
               const bool free = failed_points_free &&
-                                out.status == CohesiveTriangular::Status::failed;
+                                out.status == CohesiveLaw::Status::failed;
               if (free)
                 {
                   out.normal_traction     = 0.;
@@ -682,9 +723,9 @@ namespace GrainShear
     void
     GrainBoundaryTies::append_new_failures(std::vector<std::uint64_t> &ids)
     {
-      reported.resize(state_old.size(), 0);
-      for (unsigned int q = 0; q < state_old.size(); ++q)
-        if (!reported[q] && state_old[q].mode == CohesiveExtrinsic::Mode::failed)
+      reported.resize(points.size(), 0);
+      for (unsigned int q = 0; q < points.size(); ++q)
+        if (!reported[q] && cohesive_law->failed(&state_old[n_state * q]))
           {
             reported[q] = 1;
             ids.push_back(facets[points[q].facet].facet_id);
@@ -694,19 +735,18 @@ namespace GrainShear
     void
     GrainBoundaryTies::append_failed(std::vector<std::uint64_t> &ids) const
     {
-      for (unsigned int q = 0; q < state_old.size(); ++q)
-        if (state_old[q].mode == CohesiveExtrinsic::Mode::failed)
+      for (unsigned int q = 0; q < points.size(); ++q)
+        if (cohesive_law->failed(&state_old[n_state * q]))
           ids.push_back(facets[points[q].facet].facet_id);
     }
 
     void
     GrainBoundaryTies::append_tie_changes(std::vector<std::uint64_t> &codes)
     {
-      reported_tied.resize(state_old.size(), 1);
-      for (unsigned int q = 0; q < state_old.size(); ++q)
+      reported_tied.resize(points.size(), 1);
+      for (unsigned int q = 0; q < points.size(); ++q)
         {
-          const unsigned char tied =
-            state_old[q].mode == CohesiveExtrinsic::Mode::tied ? 1 : 0;
+          const unsigned char tied = tied_old[q];
           if (tied != reported_tied[q])
             {
               reported_tied[q] = tied;
@@ -739,21 +779,16 @@ namespace GrainShear
     std::vector<CohesiveForce::PointStatus>
     GrainBoundaryTies::point_statuses() const
     {
-      using Mode = CohesiveExtrinsic::Mode;
       std::vector<CohesiveForce::PointStatus> records;
       for (unsigned int q = 0; q < points.size(); ++q)
         {
-          const auto  &f    = facet_law[points[q].facet];
-          const auto  &s    = state_old[q];
-          const double G_IC = 0.5 * f.max_traction * f.critical_opening;
-          records.push_back(
-            {facets[points[q].facet].facet_id,
-             points[q].e,
-             (CohesiveExtrinsic::dissipated_energy(G_IC, s.lambda_max) -
-              s.returned_energy) /
-               G_IC,
-             s.lambda_max,
-             s.mode == Mode::failed ? 2u : (s.lambda_max > 0. ? 1u : 0u)});
+          const auto s = cohesive_law->summary(facet_law[points[q].facet],
+                                               &state_old[n_state * q]);
+          records.push_back({facets[points[q].facet].facet_id,
+                             points[q].e,
+                             s.damage,
+                             s.lambda_max,
+                             static_cast<unsigned int>(s.status)});
         }
       return records;
     }

@@ -37,7 +37,8 @@ namespace GrainShear
       GrainBoundarySprings springs;
       const auto           extrinsic =
         with_cohesive ?
-                    std::make_shared<Materials::CohesiveExtrinsic>(cohesive.law()) :
+                    std::make_shared<Materials::CohesiveExtrinsic>(
+                      Materials::CohesiveTriangular(run_parameters.cohesive)) :
                     nullptr;
       if (with_cohesive)
         {

@@ -3,6 +3,7 @@
 
 #include <grainshear/materials/cohesive_triangular.h>
 
+#include <memory>
 #include <type_traits>
 
 namespace GrainShear
@@ -90,7 +91,7 @@ namespace GrainShear
      * (coefficient μ) by the same return mapping as the intrinsic law, with
      * the sticking stiffness k_p.
      */
-    class CohesiveExtrinsic
+    class CohesiveExtrinsic : public CohesiveLaw
     {
     public:
       /// Where a point is.
@@ -123,8 +124,78 @@ namespace GrainShear
         Mode   mode          = Mode::tied;
       };
 
-      /// @p law supplies the per-facet constants and ξ, r, μ.
+      /// @p law supplies the per-facet constants and ξ, r, μ (copied).
       explicit CohesiveExtrinsic(const CohesiveTriangular &law);
+
+      /// @name The CohesiveLaw interface (the State as flat doubles)
+      /// @{
+      std::string
+      description() const override;
+      Activation
+      activation() const override
+      {
+        return Activation::extrinsic;
+      }
+      /// The intrinsic law's per-facet constants.
+      Facet
+      facet(const FacetStrength &strength) const override
+      {
+        return law.facet(strength);
+      }
+      double
+      fracture_energy(const double fracture_toughness) const override
+      {
+        return law.fracture_energy(fracture_toughness);
+      }
+      /// The intrinsic law's (the released points use the caller's k_p).
+      Stiffness
+      initial_stiffness(const Facet &facet) const override
+      {
+        return law.initial_stiffness(facet);
+      }
+      unsigned int
+      n_state_variables() const override
+      {
+        return n_doubles<State>();
+      }
+      void
+      initialize_state(double *state) const override
+      {
+        store(State(), state);
+      }
+      void
+      update(const Facet  &facet,
+             const Input  &in,
+             const double *old,
+             double       *now,
+             Output       &out,
+             const double  penalty_stiffness) const override;
+      /// Mode::failed.
+      bool
+      failed(const double *state) const override;
+      /// Φ(λ_d) less what the plateau gave back, over G_IC; softening once
+      /// released.
+      PointSummary
+      summary(const Facet &facet, const double *state) const override;
+      /// λ_d = 1, Mode::failed.
+      void
+      mark_failed(const Input &jump, double *state) const override;
+      bool
+      tied(const double *state) const override;
+      bool
+      holds(const Facet  &facet,
+            const double *state,
+            const double  traction) const override
+      {
+        return holds(facet, load<State>(state), traction);
+      }
+      bool
+      release(const Facet  &facet,
+              const Input  &jump,
+              const double  normal_traction,
+              const double  tangential_traction,
+              double       *state) const override;
+      /// @}
 
       /// T_eff = √(⟨T_n⟩² + (r T_t/ξ)²) (Pa): what the envelope bounds.
       double
@@ -192,8 +263,16 @@ namespace GrainShear
       static double
       dissipated_energy(const double fracture_energy, const double lambda_max);
 
-      const CohesiveTriangular &law;
+      /// The intrinsic law of which this is the limit λ_cr → 0.
+      const CohesiveTriangular law;
     };
+
+    /**
+     * The grain-boundary law of @p parameters: CohesiveTriangular for
+     * Activation::intrinsic, CohesiveExtrinsic of it for extrinsic.
+     */
+    std::unique_ptr<const CohesiveLaw>
+    make_cohesive_law(const CohesiveTriangular::Parameters &parameters);
 
     static_assert(std::is_trivially_copyable<CohesiveExtrinsic::State>::value,
                   "the extrinsic history lives in flat arrays");

@@ -1,7 +1,7 @@
 #ifndef grainshear_materials_cohesive_triangular_h
 #define grainshear_materials_cohesive_triangular_h
 
-#include <grainshear/materials/facet_strength.h>
+#include <grainshear/materials/cohesive_law.h>
 
 #include <string>
 #include <type_traits>
@@ -101,20 +101,9 @@ namespace GrainShear
      * exceed Parameters::max_lambda_cr gets λ_cr = max_lambda_cr and a stiffer
      * slope, and says so (Facet::stiffness_limited): T_max and G_IC are kept.
      */
-    class CohesiveTriangular
+    class CohesiveTriangular : public CohesiveLaw
     {
     public:
-      /// How a grain boundary starts to act (see Parameters::activation).
-      enum class Activation : unsigned char
-      {
-        /// Elastic springs of initial slope T_max/(λ_cr δ_n) from t = 0
-        /// (Eqs. 1-2 as printed; their stiffness enters the time step).
-        intrinsic,
-        /// Tied (rigid) until the traction reaches T_max, then Eqs. 1-2 with
-        /// λ_cr → 0 (CohesiveExtrinsic): the bulk time step.
-        extrinsic
-      };
-
       /// Facet-independent constants; per-facet T_max, K_IC come separately.
       struct Parameters
       {
@@ -162,37 +151,6 @@ namespace GrainShear
       };
 
       /**
-       * Per-facet constants, computed once from a FacetStrength by facet()
-       * and stored by the caller next to the State (trivially copyable).
-       */
-      struct Facet
-      {
-        /// T_max (Pa).
-        double max_traction;
-        /// δ_n = 2 G_IC/T_max (m); δ_t = r δ_n.
-        double critical_opening;
-        /// λ_cr of this facet.
-        double lambda_cr;
-        /// True if λ_cr was capped at max_lambda_cr (fixed-k0 mode only).
-        bool stiffness_limited;
-      };
-
-      /// Tangent stiffnesses per unit area (Pa/m).
-      struct Stiffness
-      {
-        double normal;     ///< k_n = ∂T_n/∂u_n
-        double tangential; ///< k_t = ∂T_t/∂u_t
-      };
-
-      /// Where a facet is on the law of Fig. 2.
-      enum class Status : unsigned char
-      {
-        intact,    ///< λ_d ≤ λ_cr: reversible, no damage
-        softening, ///< λ_cr < λ_d < 1: damaging
-        failed     ///< λ_d ≥ 1: no tension, contact (and friction) only
-      };
-
-      /**
        * History of one interface point, held by the caller as an old/new
        * pair in flat arrays. Default-constructed = virgin facet.
        */
@@ -209,41 +167,23 @@ namespace GrainShear
         double friction_work = 0.;
       };
 
-      /// The displacement jump [[u]] = u⁺ − u⁻ in the facet frame (n, t).
-      struct Input
-      {
-        /// u_n = [[u]]·n (m), > 0 opening, < 0 interpenetration.
-        double opening = 0.;
-        /// u_t = [[u]]·t (m).
-        double slip = 0.;
-      };
-
-      /**
-       * Result of one update. The traction (T_n, T_t) is work conjugate to
-       * (u_n, u_t): the force per unit area on the + face is
-       * −(T_n n + T_t t), on the − face +(T_n n + T_t t).
-       */
-      struct Output
-      {
-        double normal_traction     = 0.; ///< T_n (Pa), > 0 in tension
-        double tangential_traction = 0.; ///< T_t (Pa)
-        double damage              = 0.; ///< D/G_IC ∈ [0, 1]
-        Status status              = Status::intact;
-        double dissipated_energy   = 0.; ///< D (J/m²), = new State's
-        double friction_work       = 0.; ///< (J/m²), = new State's
-        double stored_energy       = 0.; ///< recoverable ψ (J/m²)
-      };
-
       /// Checks the parameters by AssertThrow.
       explicit CohesiveTriangular(const Parameters &parameters);
 
       /// G_IC = K_IC²(1 − ν²)/E (J/m²), plane strain.
       double
-      fracture_energy(const double fracture_toughness) const;
+      fracture_energy(const double fracture_toughness) const override;
 
       /// Per-facet constants: δ_n = 2 G_IC/T_max, λ_cr (fixed or from k0).
       Facet
-      facet(const FacetStrength &strength) const;
+      facet(const FacetStrength &strength) const override;
+
+      /// Activation::intrinsic.
+      Activation
+      activation() const override
+      {
+        return Activation::intrinsic;
+      }
 
       /**
        * Initial (and largest) tangent stiffnesses of @p facet:
@@ -251,7 +191,7 @@ namespace GrainShear
        * stiffness ratio k h/E and its time-step limit.
        */
       Stiffness
-      initial_stiffness(const Facet &facet) const;
+      initial_stiffness(const Facet &facet) const override;
 
       /// Peak shear traction in pure mode II, ξ (δ_n/δ_t) T_max (Pa).
       double
@@ -282,6 +222,37 @@ namespace GrainShear
              State       &now,
              Output      &out) const;
 
+      /// @name The CohesiveLaw interface, on the State as flat doubles
+      /// @{
+      unsigned int
+      n_state_variables() const override
+      {
+        return n_doubles<State>();
+      }
+      void
+      initialize_state(double *state) const override
+      {
+        store(State(), state);
+      }
+      /// update() above; @p penalty_stiffness is not used.
+      void
+      update(const Facet  &facet,
+             const Input  &in,
+             const double *old,
+             double       *now,
+             Output       &out,
+             const double  penalty_stiffness) const override;
+      /// λ_d ≥ 1.
+      bool
+      failed(const double *state) const override;
+      /// D/G_IC, λ_d; softening once λ_d > λ_cr.
+      PointSummary
+      summary(const Facet &facet, const double *state) const override;
+      /// λ_d = 1, the friction slip at the current slip.
+      void
+      mark_failed(const Input &jump, double *state) const override;
+      /// @}
+
       /// Traction and friction slip after friction_return().
       struct Friction
       {
@@ -304,7 +275,7 @@ namespace GrainShear
 
       /// One line for the log: ξ, δ_t/δ_n, λ_cr or k0, μ, E, ν.
       std::string
-      description() const;
+      description() const override;
 
       const Parameters parameters;
       /// α = ξ² δ_n/δ_t = ξ²/r (facet independent).
@@ -313,8 +284,6 @@ namespace GrainShear
 
     static_assert(std::is_trivially_copyable<CohesiveTriangular::State>::value,
                   "the cohesive history lives in flat arrays");
-    static_assert(std::is_trivially_copyable<CohesiveTriangular::Facet>::value,
-                  "the per-facet constants live in flat arrays");
   } // namespace Materials
 } // namespace GrainShear
 

@@ -145,6 +145,15 @@ namespace GrainShear
              const Materials::FacetStrengthSampler::Parameters &strength,
              const std::vector<std::uint64_t> &grain_label = {});
 
+      /// The same with any grain-boundary law @p law; add_forces() needs an
+      /// intrinsic one (an extrinsic law is GrainBoundaryTies' to carry,
+      /// the facets and their constants are then still read from here).
+      void
+      reinit(const DofTables                                   &dofs,
+             std::shared_ptr<const Materials::CohesiveLaw>      law,
+             const Materials::FacetStrengthSampler::Parameters &strength,
+             const std::vector<std::uint64_t>                  &grain_label = {});
+
       /// Sums over the facets this rank computes (local; the caller reduces).
       struct Sums
       {
@@ -318,7 +327,7 @@ namespace GrainShear
       local_facet_ids() const;
 
       /// The law (valid after reinit()).
-      const Materials::CohesiveTriangular &
+      const Materials::CohesiveLaw &
       law() const
       {
         return *cohesive_law;
@@ -351,7 +360,7 @@ namespace GrainShear
 
       /// The law constants (T_max, δ_n, λ_cr) of the facets computed here,
       /// in the order of facet_records() (after reinit()).
-      const std::vector<Materials::CohesiveTriangular::Facet> &
+      const std::vector<Materials::CohesiveLaw::Facet> &
       facet_laws() const
       {
         return facet_law;
@@ -361,16 +370,22 @@ namespace GrainShear
       std::vector<FacetRecord> facets; ///< computed here, by facet_id
 
       const DofTables                                  *dof_tables = nullptr;
-      std::unique_ptr<const Materials::CohesiveTriangular> cohesive_law;
-      std::vector<Materials::CohesiveTriangular::Facet> facet_law;
+      std::shared_ptr<const Materials::CohesiveLaw> cohesive_law;
+      std::vector<Materials::CohesiveLaw::Facet>    facet_law;
       /// 8 local indices per facet: [side][node][component].
       std::vector<unsigned int> indices;
       /// Per facet: [e][s][a] shape values, 8 doubles.
       std::vector<double> shape;
       /// Per facet: X_0, X_1 (4 doubles), reference normal (2), weight.
       std::vector<double> geometry;
-      /// Per point (2 per facet).
-      std::vector<Materials::CohesiveTriangular::State> state_old, state_new;
+      /// Per point (2 per facet): the law's history, n_state doubles each.
+      unsigned int        n_state = 0;
+      std::vector<double> state_old, state_new;
+      unsigned int
+      n_points() const
+      {
+        return 2 * facets.size();
+      }
 
       bool                       failed_points_free = false;
       std::vector<unsigned char> reported; ///< per point: failure reported

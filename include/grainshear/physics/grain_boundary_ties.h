@@ -114,6 +114,15 @@ namespace GrainShear
              const double                                       time_step,
              const std::vector<std::uint64_t> &grain_label = {});
 
+      /// The same with any extrinsic grain-boundary law @p law.
+      void
+      reinit(const DofTables                                   &dofs,
+             std::shared_ptr<const Materials::CohesiveLaw>      law,
+             const Materials::FacetStrengthSampler::Parameters &strength,
+             const VectorType                                  &mass,
+             const double                                       time_step,
+             const std::vector<std::uint64_t> &grain_label = {});
+
       /// Where in the step tie_velocities() is called.
       enum class Stage
       {
@@ -147,6 +156,7 @@ namespace GrainShear
       commit_state()
       {
         state_old.swap(state_new);
+        tied_old.swap(tied_new);
       }
 
       /// As CohesiveForce::set_failed_points_free().
@@ -233,15 +243,21 @@ namespace GrainShear
         double                  tie_force[2]; ///< last after_correction (N/m)
       };
 
-      const DofTables                                     *dof_tables = nullptr;
-      std::unique_ptr<const Materials::CohesiveTriangular> cohesive_law;
-      std::unique_ptr<const Materials::CohesiveExtrinsic>  extrinsic_law;
+      const DofTables                              *dof_tables = nullptr;
+      std::shared_ptr<const Materials::CohesiveLaw> cohesive_law;
 
       std::vector<HomeFacet>                       facets;
       std::vector<unsigned int>                    facet_indices; ///< 8 local per facet
-      std::vector<Materials::CohesiveTriangular::Facet> facet_law;
+      std::vector<Materials::CohesiveLaw::Facet>   facet_law;
       std::vector<Point>                           points;
-      std::vector<Materials::CohesiveExtrinsic::State> state_old, state_new;
+      /// Per point: the law's history, n_state doubles each, and whether it
+      /// is tied (the law's tied(), kept at hand for the group labels).
+      unsigned int               n_state = 0;
+      std::vector<double>        state_old, state_new;
+      std::vector<unsigned char> tied_old, tied_new;
+      /// Copy point @p q's old history (and tied flag) into its new one.
+      void
+      keep_state(const unsigned int q);
       /// Clusters homed here: members [cluster_offsets[c], cluster_offsets[c+1]).
       std::vector<unsigned int> cluster_offsets;
       std::vector<Member>       members;
