@@ -9,7 +9,9 @@
 // rank load, a steel cell that flows weighing Plastic cell weight) just
 // before each adaptation and just after it (repartitioned).
 //
-// Usage: benchmark_adaptivity FILE.prm [end time (us)]
+// Usage: benchmark_adaptivity FILE.prm [end time (us)] [histories.csv]
+// With a third argument the rear free-surface velocities of the three runs
+// are also written to that file, one row per history time.
 // FILE.prm's Solver/Mesh refinement sets the adaptive run (Adaptive is
 // switched on and off here); its Output is replaced by a quiet one.
 #include <deal.II/base/mpi.h>
@@ -95,6 +97,8 @@ namespace
     std::ostringstream quiet;
     Solver::TimeLoop   loop(run, MPI_COMM_WORLD, quiet);
     loop.setup();
+    if (variant == Variant::adaptive)
+      loop.refine_surface_layer();
     if (variant == Variant::uniform)
       for (unsigned int l = 0; l < run.mesh_refinement.max_levels; ++l)
         loop.adapt_mesh(
@@ -170,7 +174,8 @@ main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   if (argc < 2)
     {
-      std::cerr << "Usage: benchmark_adaptivity FILE.prm [end time (us)]\n";
+      std::cerr << "Usage: benchmark_adaptivity FILE.prm [end time (us)] "
+                   "[histories.csv]\n";
       return 1;
     }
   std::ifstream      in(argv[1]);
@@ -225,5 +230,24 @@ main(int argc, char **argv)
             << " steps; load imbalance (max/mean) before an adaptation "
             << adaptive.imbalance_before << ", after " << adaptive.imbalance_after
             << "\n";
+  if (argc > 3)
+    {
+      std::ofstream csv(argv[3]);
+      csv << "time_us";
+      for (const char *name : {"uniform", "adaptive", "coarse"})
+        csv << "," << name << "_normal_m_per_s," << name
+            << "_transverse_m_per_s";
+      csv << "\n" << std::setprecision(8);
+      const std::size_t n = std::min(
+        {uniform.rows.size(), adaptive.rows.size(), coarse.rows.size()});
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          csv << 1e6 * uniform.rows[i].time;
+          for (const Result *r : {&uniform, &adaptive, &coarse})
+            csv << "," << r->rows[i].normal_velocity_rear << ","
+                << r->rows[i].transverse_velocity_rear;
+          csv << "\n";
+        }
+    }
   return 0;
 }

@@ -81,7 +81,8 @@ namespace GrainShear
       unsigned int most_cells = 0;
       for (const HistoryRow &r : rows)
         most_cells = std::max(most_cells, cells(r));
-      if (most_cells != cells(first) || last.remeshing_energy != 0.)
+      if (facts.adaptive_mesh || most_cells != cells(first) ||
+          last.remeshing_energy != 0.)
         out << "cells, first / largest / final = " << cells(first) << " / "
             << most_cells << " / " << cells(last) << '\n'
             << "target cells, final = " << last.n_cells[0] << '\n'

@@ -65,17 +65,11 @@ namespace GrainShear
       // level l may be refined only if its children, of level l + 1, keep
       // the bands of levels 1 ... l in between, of widths h_0/2, h_0/4 ...:
       // a distance from the interface of at least h_0 (1 − 2^−l).
-      const auto &stack = run_parameters.stack;
       const auto &cell  = dofs.active_cells[c];
       const int   level = cell->level();
       if (level == 0)
         return false;
-      std::vector<double> interfaces;
-      if (stack.target_interface == "bonded")
-        interfaces.push_back(1e-6 * stack.anvil_height_um);
-      if (stack.with_flyer && stack.flyer_interface == "bonded")
-        interfaces.push_back(
-          1e-6 * (stack.anvil_height_um + stack.specimen_height_um + stack.gap_um));
+      const std::vector<double> interfaces = interface_heights("bonded");
       std::array<Point<2>, 4> x;
       for (unsigned int a = 0; a < 4; ++a)
         x[a] = cell->vertex(a);
@@ -87,6 +81,48 @@ namespace GrainShear
           if (std::abs(p[1] - y) < needed)
             return true;
       return false;
+    }
+
+    std::vector<double>
+    TimeLoop::interface_heights(const std::string &kind) const
+    {
+      const auto         &stack = run_parameters.stack;
+      std::vector<double> heights;
+      if (stack.target_interface == kind)
+        heights.push_back(1e-6 * stack.anvil_height_um);
+      if (stack.with_flyer && stack.flyer_interface == kind)
+        heights.push_back(
+          1e-6 * (stack.anvil_height_um + stack.specimen_height_um + stack.gap_um));
+      return heights;
+    }
+
+    bool
+    TimeLoop::in_surface_layer(const unsigned int c) const
+    {
+      const double layer = 1e-6 * run_parameters.mesh_refinement.surface_layer_um;
+      if (!(layer > 0))
+        return false;
+      const auto &cell = dofs.active_cells[c];
+      for (const double y : interface_heights("contact"))
+        for (unsigned int a = 0; a < 4; ++a)
+          if (std::abs(cell->vertex(a)[1] - y) < layer)
+            return true;
+      return false;
+    }
+
+    void
+    TimeLoop::refine_surface_layer()
+    {
+      const auto &prm = run_parameters.mesh_refinement;
+      if (!prm.enabled || !(prm.surface_layer_um > 0))
+        return;
+      for (unsigned int l = 0; l < prm.max_levels; ++l)
+        adapt_mesh();
+      pcout << "Surface layer of " << prm.surface_layer_um << " um refined to "
+            << prm.max_levels
+            << " levels: " << triangulation.n_global_active_cells()
+            << " cells, time step " << 1e9 * stable_step.dt << " ns"
+            << std::endl;
     }
 
     double
@@ -162,6 +198,10 @@ namespace GrainShear
         const auto &cell = dofs.active_cells[c];
         if (cell->material_id() == Geometry::Body::specimen)
           return RefinementDecision::keep;
+        if (in_surface_layer(c))
+          return cell->level() < int(prm.max_levels) ?
+                   RefinementDecision::refine :
+                   RefinementDecision::keep;
         const auto decision = refinement_decision(prm,
                                                   quad_size(current_vertices(c)),
                                                   target_size(c),

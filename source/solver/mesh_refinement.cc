@@ -66,6 +66,19 @@ namespace GrainShear
         "an adaptation. The default 4 is the step's cost per cell measured "
         "with the point laws (doc/adaptivity.md, \"Load balance\").",
         Patterns::Double(1.));
+      prm.add_parameter(
+        "Surface layer",
+        surface_layer_um,
+        "Width (µm) of the layer of steel along each contact surface that "
+        "is refined to Maximum levels before the first step and never "
+        "coarsened: the paper (Sec. 2.2.1) keeps small elements in the "
+        "asperities and the layers near the contact surfaces, where the "
+        "contact tractions and the plastic flow are resolved before the "
+        "plastic work rate has built up. A steel cell belongs to it if a "
+        "reference vertex lies within this distance of the nominal (mean) "
+        "interface plane; choose it above the profile's half peak-to-valley "
+        "height. 0: no layer, the plastic work rate alone decides.",
+        Patterns::Double(0.));
       prm.leave_subsection();
       prm.leave_subsection();
     }

@@ -1344,6 +1344,11 @@ namespace GrainShear
           *contact_log << std::setprecision(8);
         }
 
+      // Solver/Mesh refinement's surface layer, refined before the first
+      // step (a resumed run has it in its checkpoint's mesh).
+      const auto &refinement = run_parameters.mesh_refinement;
+      if (!resumed)
+        refine_surface_layer();
       if (resumed)
         pcout << "Continuing to t = " << 1e6 * end_time << " us (about "
               << static_cast<unsigned long>(
@@ -1396,7 +1401,6 @@ namespace GrainShear
               if (step == inject_non_finite_at_step)
                 inject_non_finite_value();
               progress.update(current_time, step);
-              const auto &refinement = run_parameters.mesh_refinement;
               if (refinement.enabled && step % refinement.interval == 0)
                 adapt_mesh();
               if (step_interval > 0 && step % step_interval == 0)
@@ -1699,7 +1703,8 @@ namespace GrainShear
                                 {initial_time_step,
                                  stable_step.dt,
                                  stop_reason,
-                                 residual_stress_figures()});
+                                 residual_stress_figures(),
+                                 run_parameters.mesh_refinement.enabled});
       AssertThrow(summary.good(),
                   ExcMessage("Could not write the run summary " + name +
                              " (Output/Summary file)."));

@@ -23,6 +23,10 @@ namespace GrainShear
       /// Further "name = value" lines of parts of the run that only some
       /// runs have (the cooling pre-step), written as given, last.
       std::vector<std::pair<std::string, double>> more;
+      /// Whether the mesh may adapt (Solver/Mesh refinement): the cell
+      /// counts are then written even if the first history row already
+      /// has the final mesh (a surface layer refined before the first step).
+      bool adaptive_mesh = false;
     };
 
     /**

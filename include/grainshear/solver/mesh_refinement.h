@@ -43,6 +43,10 @@ namespace GrainShear
       /// Load-balancing weight of a steel cell that flows, relative to an
       /// elastic cell (1): doc/adaptivity.md, "Load balance".
       double plastic_cell_weight = 4.;
+      /// Width (µm) of the layer of steel along each contact surface that
+      /// is refined to max_levels before the first step and never coarsened
+      /// (0: none; measured from the nominal interface plane).
+      double surface_layer_um = 0.;
 
       void
       declare(dealii::ParameterHandler &prm);

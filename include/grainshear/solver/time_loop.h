@@ -115,6 +115,12 @@ namespace GrainShear
       bool
       adapt_mesh();
 
+      /// Refine Solver/Mesh refinement's surface layer to Maximum levels
+      /// (nothing if it is 0 or adaptivity is off). run() calls it before
+      /// the first step of a run that is not resumed.
+      void
+      refine_surface_layer();
+
       /// The same with the decision per owned cell (DofTables order) given
       /// by @p decide instead of the criterion (tests); specimen cells are
       /// never changed.
@@ -287,6 +293,14 @@ namespace GrainShear
       /// balance refine the specimen across a bonded interface.
       bool
       refinement_reaches_specimen(const unsigned int c) const;
+      /// The reference heights (m) of the interfaces of the stack that are
+      /// @p kind ("bonded" or "contact").
+      std::vector<double>
+      interface_heights(const std::string &kind) const;
+      /// Whether owned steel cell @p c is in Solver/Mesh refinement's
+      /// surface layer along a contact surface.
+      bool
+      in_surface_layer(const unsigned int c) const;
       /// The vertices of owned cell @p c in the current configuration.
       std::array<Point<2>, 4>
       current_vertices(const unsigned int c) const;
