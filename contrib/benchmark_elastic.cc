@@ -89,6 +89,16 @@ main(int argc, char **argv)
   const double rss_per_cell =
     dealii::Utilities::MPI::sum(1024. * (after.VmRSS - before.VmRSS), comm) /
     cells;
+  // Where the resident memory is: deal.II's own objects, per element.
+  const auto  &dof_handler = loop.dof_tables().dof_handler;
+  const double tria_bytes =
+    dealii::Utilities::MPI::sum(
+      double(dof_handler.get_triangulation().memory_consumption()), comm) /
+    cells;
+  const double dof_handler_bytes =
+    dealii::Utilities::MPI::sum(double(dof_handler.memory_consumption()),
+                                comm) /
+    cells;
   const double table_bytes =
     dealii::Utilities::MPI::sum(double(loop.bulk_force().memory_consumption()),
                                 comm) /
@@ -111,5 +121,8 @@ main(int argc, char **argv)
               << " M element-steps/s per core\n"
               << "  memory:     " << rss_per_cell
               << " bytes/element resident (setup), " << table_bytes
-              << " bytes/element in the bulk tables\n";
+              << " bytes/element in the bulk tables\n"
+              << "  of which deal.II: triangulation " << tria_bytes
+              << ", displacement DoFHandler " << dof_handler_bytes
+              << " bytes/element\n";
 }
