@@ -3,6 +3,7 @@
 #include <grainshear/physics/contact.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -23,11 +24,177 @@ namespace GrainShear
       /// by more than this share of the penetration tolerance (and no
       /// friction impulse changes by more than the same in gap units).
       constexpr double iteration_tolerance = 1e-3;
+      /// Gauss-Seidel passes before ContactKernel::solve_coupled() is first
+      /// tried, and between two tries, and the largest set it solves.
+      constexpr unsigned int coupled_solve_after    = 19;
+      constexpr unsigned int coupled_solve_interval = 40;
+      constexpr unsigned int max_coupled_contacts   = 64;
 
       /// Projection parameters a hair outside [0, 1] still count as on the
       /// segment, so a node exactly above a master node is not lost to
       /// round-off between its two segments.
       constexpr double xi_slack = 1e-12;
+
+      /**
+       * One row of a coupled set of contact constraints: the value to bring
+       * to zero (a gap or a normal velocity), how it is measured on its
+       * nodes (Σ_p measure(p) y_p · measure_normal), how an impulse λ of the
+       * row moves them (Δy_p = scale push(p) λ push_normal / m_p), and the
+       * row's impulse so far.
+       */
+      struct CoupledRow
+      {
+        std::array<unsigned int, 3> node;
+        std::array<double, 3>       measure, push;
+        Tensor<1, 2>                measure_normal, push_normal;
+        double                      value  = 0.;
+        double                      lambda = 0.;
+      };
+
+      /**
+       * Complete @p cluster (the slow constraints, numbers below @p n)
+       * with the constraints from @p first on that share a node with one of
+       * them (@p nodes_of: a constraint's three nodes); false if it would
+       * exceed max_coupled_contacts.
+       */
+      template <typename NodesOf>
+      bool
+      add_neighbours(std::vector<std::size_t> &cluster,
+                     const std::size_t         n,
+                     const NodesOf            &nodes_of,
+                     const std::size_t         first = 0)
+      {
+        const std::size_t n_slow = cluster.size();
+        if (n_slow > max_coupled_contacts)
+          return false;
+        std::vector<bool> in(n, false);
+        for (const std::size_t k : cluster)
+          in[k] = true;
+        for (std::size_t k = first; k < n; ++k)
+          {
+            if (in[k])
+              continue;
+            bool shares = false;
+            for (std::size_t i = 0; i < n_slow && !shares; ++i)
+              for (const unsigned int p : nodes_of(cluster[i]))
+                for (const unsigned int q : nodes_of(k))
+                  shares = shares || p == q;
+            if (shares)
+              cluster.push_back(k);
+            if (cluster.size() > max_coupled_contacts)
+              return false;
+          }
+        return true;
+      }
+
+      /**
+       * The impulse changes @p delta that bring every row's value to zero at
+       * once on the linear coupling A_jk = ∂value_j/∂λ_k with λ + Δλ ≥ 0: an
+       * active set from all rows, in which the row whose impulse would turn
+       * most tensile leaves (Δλ = −λ) and the rest is solved again. Returns
+       * false (and changes nothing) if the set is singular or empty.
+       */
+      bool
+      coupled_impulses(const std::vector<CoupledRow> &rows,
+                       const std::vector<double>     &m,
+                       const double                   scale,
+                       std::vector<double>           &delta)
+      {
+        const unsigned int n = rows.size();
+        if (n == 0)
+          return false;
+        std::vector<double> A(n * n, 0.);
+        for (unsigned int j = 0; j < n; ++j)
+          for (unsigned int k = 0; k < n; ++k)
+            {
+              const double nn = rows[j].measure_normal * rows[k].push_normal;
+              for (unsigned int p = 0; p < 3; ++p)
+                for (unsigned int q = 0; q < 3; ++q)
+                  if (rows[j].node[p] == rows[k].node[q])
+                    A[j * n + k] += scale * rows[j].measure[p] * rows[k].push[q] *
+                                    nn / m[rows[j].node[p]];
+            }
+
+        // Active set: solve A Δλ = −value on the rows that keep pushing; a
+        // row whose impulse would turn tensile leaves with λ = 0.
+        std::vector<bool>   acting(n, true);
+        delta.assign(n, 0.);
+        for (unsigned int round = 0; round <= n; ++round)
+          {
+            std::vector<unsigned int> in;
+            for (unsigned int j = 0; j < n; ++j)
+              if (acting[j])
+                in.push_back(j);
+            const unsigned int  n_in = in.size();
+            std::vector<double> M(n_in * n_in), b(n_in);
+            for (unsigned int i = 0; i < n_in; ++i)
+              {
+                b[i] = -rows[in[i]].value;
+                for (unsigned int j = 0; j < n; ++j)
+                  if (!acting[j])
+                    b[i] += A[in[i] * n + j] * rows[j].lambda;
+                for (unsigned int l = 0; l < n_in; ++l)
+                  M[i * n_in + l] = A[in[i] * n + in[l]];
+              }
+            // Gaussian elimination with partial pivoting.
+            double largest = 0.;
+            for (unsigned int i = 0; i < n_in; ++i)
+              largest = std::max(largest, std::abs(M[i * n_in + i]));
+            for (unsigned int col = 0; col < n_in; ++col)
+              {
+                unsigned int pivot = col;
+                for (unsigned int i = col + 1; i < n_in; ++i)
+                  if (std::abs(M[i * n_in + col]) > std::abs(M[pivot * n_in + col]))
+                    pivot = i;
+                if (!(std::abs(M[pivot * n_in + col]) > 1e-12 * largest))
+                  return false; // singular: leave it to the iteration
+                if (pivot != col)
+                  {
+                    for (unsigned int l = 0; l < n_in; ++l)
+                      std::swap(M[col * n_in + l], M[pivot * n_in + l]);
+                    std::swap(b[col], b[pivot]);
+                  }
+                for (unsigned int i = col + 1; i < n_in; ++i)
+                  {
+                    const double f = M[i * n_in + col] / M[col * n_in + col];
+                    for (unsigned int l = col; l < n_in; ++l)
+                      M[i * n_in + l] -= f * M[col * n_in + l];
+                    b[i] -= f * b[col];
+                  }
+              }
+            for (unsigned int i = n_in; i-- > 0;)
+              {
+                double s = b[i];
+                for (unsigned int l = i + 1; l < n_in; ++l)
+                  s -= M[i * n_in + l] * b[l];
+                b[i] = s / M[i * n_in + i];
+              }
+            // The most tensile leaves, and the rest is solved again.
+            unsigned int worst    = n;
+            double       worst_lambda = 0.;
+            for (unsigned int i = 0; i < n_in; ++i)
+              {
+                const double lambda = rows[in[i]].lambda + b[i];
+                if (lambda < worst_lambda)
+                  {
+                    worst        = in[i];
+                    worst_lambda = lambda;
+                  }
+              }
+            if (worst == n)
+              {
+                for (unsigned int j = 0; j < n; ++j)
+                  delta[j] = -rows[j].lambda;
+                for (unsigned int i = 0; i < n_in; ++i)
+                  delta[in[i]] = b[i];
+                break;
+              }
+            acting[worst] = false;
+            if (round == n)
+              return false;
+          }
+        return true;
+      }
     } // namespace
 
     void
@@ -772,14 +939,111 @@ namespace GrainShear
                            const double       tolerance,
                            const std::size_t first)
     {
+      const double threshold = iteration_tolerance * tolerance;
+      last_residual.resize(contacts.size());
       for (unsigned int iteration = 0; iteration < max_iterations; ++iteration)
         {
           double residual = 0.;
           for (std::size_t k = first; k < contacts.size(); ++k)
-            residual = std::max(residual, resolve(contacts[k], dt));
-          if (residual <= iteration_tolerance * tolerance)
+            {
+              last_residual[k] = resolve(contacts[k], dt);
+              residual         = std::max(residual, last_residual[k]);
+            }
+          if (residual <= threshold)
             return;
+          // Creeping: solve the slow contacts' coupling directly, then go
+          // on iterating (the linearization is exact up to the change of
+          // the segments' normals and weights, which the iteration mends).
+          if (iteration >= coupled_solve_after &&
+              (iteration - coupled_solve_after) % coupled_solve_interval == 0)
+            solve_coupled(dt, first, threshold);
         }
+    }
+
+    bool
+    ContactKernel::solve_coupled(const double      dt,
+                                 const std::size_t first,
+                                 const double      threshold)
+    {
+      if (prm.friction_coefficient > 0.)
+        return false;
+      // The slow contacts and their neighbours through shared nodes.
+      const auto nodes = [&](const Contact &c) {
+        return std::array<unsigned int, 3>{{c.slave, c.a, c.b}};
+      };
+      std::vector<std::size_t> cluster;
+      for (std::size_t k = first; k < contacts.size(); ++k)
+        if (last_residual[k] > threshold)
+          cluster.push_back(k);
+      if (!add_neighbours(
+            cluster,
+            contacts.size(),
+            [&](const std::size_t k) { return nodes(contacts[k]); },
+            first))
+        return false;
+
+      // Each acting contact's gap g_j on the current state, measured as
+      // resolve() measures it, g_j = (x_s − w_a x_a − w_b x_b)·n_j, and the
+      // push of its impulse λ_k along its start normal N_k on its nodes,
+      // Δx_p = Δt c_k(p) N_k λ_k/m_p (c = 1, −(1 − w_b), −w_b at the start
+      // weights).
+      std::vector<CoupledRow>  rows;
+      std::vector<std::size_t> row_contact;
+      for (const std::size_t k : cluster)
+        {
+          const Contact &c      = contacts[k];
+          const bool     vertex = c.a == c.b;
+          CoupledRow     row;
+          row.node              = nodes(c);
+          const Tensor<1, 2> r  = minimum_image(x[c.slave] - x[c.a]);
+          double             wb = 0.;
+          row.measure_normal    = c.start_normal;
+          if (vertex)
+            row.value = r * c.start_normal;
+          else
+            {
+              const Tensor<1, 2> d = minimum_image(x[c.b] - x[c.a]);
+              wb                 = std::clamp((r * d) / d.norm_square(), 0., 1.);
+              row.measure_normal = outward_normal(c.master_surface, d);
+              row.value          = (r - wb * d) * row.measure_normal;
+            }
+          const double g0 = c.start_gap + shift_gap(c) - c.start_shift_gap;
+          if (!prm.position_correction && g0 < 0.)
+            row.value -= g0;
+          if (!(row.value < 0.) && !(c.lambda_n > 0.))
+            continue; // open and not pushing: not acting
+          if (prm.position_correction && row.value < 0. && g0 < 0.)
+            return false; // depth for a position-only shift: resolve()'s
+          const double sb = vertex ? 0. : c.start_w_b;
+          row.measure = {{1., vertex ? -1. : -(1. - wb), vertex ? 0. : -wb}};
+          row.push    = {{1., vertex ? -1. : -(1. - sb), vertex ? 0. : -sb}};
+          row.push_normal = c.start_normal;
+          row.lambda      = c.lambda_n;
+          rows.push_back(row);
+          row_contact.push_back(k);
+        }
+      std::vector<double> delta;
+      if (!coupled_impulses(rows, m, dt, delta))
+        return false;
+
+      // The impulses, as resolve() applies them.
+      for (unsigned int j = 0; j < rows.size(); ++j)
+        {
+          Contact           &c       = contacts[row_contact[j]];
+          const bool         vertex  = c.a == c.b;
+          const double       w_b     = vertex ? 0. : c.start_w_b;
+          const Tensor<1, 2> impulse = delta[j] * c.start_normal;
+          c.lambda_n += delta[j];
+          for (const auto y : {&v, &x})
+            {
+              const double scale = y == &x ? dt : 1.;
+              (*y)[c.slave] += scale * impulse / m[c.slave];
+              (*y)[c.a] -= scale * (1. - w_b) * impulse / m[c.a];
+              if (!vertex)
+                (*y)[c.b] -= scale * w_b * impulse / m[c.b];
+            }
+        }
+      return true;
     }
 
     double
@@ -1016,6 +1280,54 @@ namespace GrainShear
         }
     }
 
+    bool
+    ContactKernel::project_coupled(const double threshold)
+    {
+      const auto nodes = [](const Projection &p) {
+        return std::array<unsigned int, 3>{{p.slave, p.a, p.b}};
+      };
+      std::vector<std::size_t> cluster;
+      for (std::size_t k = 0; k < projections.size(); ++k)
+        if (last_residual[k] > threshold)
+          cluster.push_back(k);
+      if (!add_neighbours(cluster, projections.size(), [&](const std::size_t k) {
+            return nodes(projections[k]);
+          }))
+        return false;
+      std::vector<CoupledRow>  rows;
+      std::vector<std::size_t> row_projection;
+      for (const std::size_t k : cluster)
+        {
+          const Projection &p = projections[k];
+          CoupledRow        row;
+          row.node           = nodes(p);
+          row.measure        = {{1., -p.w_a, p.a == p.b ? 0. : -p.w_b}};
+          row.push           = row.measure;
+          row.measure_normal = p.normal;
+          row.push_normal    = p.normal;
+          row.value = (v[p.slave] - p.w_a * v[p.a] - p.w_b * v[p.b]) * p.normal;
+          row.lambda = p.lambda;
+          if (!(row.value < 0.) && !(p.lambda > 0.))
+            continue; // separating and not pushing
+          rows.push_back(row);
+          row_projection.push_back(k);
+        }
+      std::vector<double> delta;
+      if (!coupled_impulses(rows, m, 1., delta))
+        return false;
+      for (unsigned int j = 0; j < rows.size(); ++j)
+        {
+          Projection        &p = projections[row_projection[j]];
+          const Tensor<1, 2> P = delta[j] * p.normal;
+          p.lambda += delta[j];
+          v[p.slave] += P / m[p.slave];
+          v[p.a] -= p.w_a * P / m[p.a];
+          if (p.a != p.b)
+            v[p.b] -= p.w_b * P / m[p.b];
+        }
+      return true;
+    }
+
     void
     ContactKernel::project_velocities(const ContactInput &input,
                                       ContactResult      &result)
@@ -1072,12 +1384,14 @@ namespace GrainShear
       // limited by μ times its normal one: the step's normal impulse is the
       // correction's plus the projection's, and so is its friction bound.
       const double mu = prm.friction_coefficient;
+      last_residual.resize(projections.size());
       for (unsigned int iteration = 0; iteration < max_iterations && speed > 0.;
            ++iteration)
         {
           double residual = 0.;
-          for (Projection &p : projections)
+          for (std::size_t k = 0; k < projections.size(); ++k)
             {
+              Projection &p = projections[k];
               const auto relative_velocity = [&]() {
                 return v[p.slave] - p.w_a * v[p.a] - p.w_b * v[p.b];
               };
@@ -1101,10 +1415,15 @@ namespace GrainShear
               v[p.a] -= p.w_a * P / m[p.a];
               if (p.a != p.b)
                 v[p.b] -= p.w_b * P / m[p.b];
-              residual = std::max(residual, P.norm() * p.K);
+              last_residual[k] = P.norm() * p.K;
+              residual         = std::max(residual, last_residual[k]);
             }
           if (residual <= 1e-10 * speed)
             break;
+          // Creeping, as in iterate(): the slow constraints' coupling at once.
+          if (mu == 0. && iteration >= coupled_solve_after &&
+              (iteration - coupled_solve_after) % coupled_solve_interval == 0)
+            project_coupled(1e-10 * speed);
         }
       result.momentum_change = Tensor<1, 2>();
       for (unsigned int l = 0; l < n_local; ++l)

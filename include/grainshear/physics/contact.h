@@ -366,6 +366,28 @@ namespace GrainShear
       void
       iterate(const double dt, const double tolerance, const std::size_t first);
 
+      /**
+       * For contacts that Gauss-Seidel converges on too slowly (a node
+       * squeezed between two nearly opposite faces makes the coupled
+       * system nearly singular, and the iteration creeps): the contacts from
+       * number @p first on whose last residual exceeded @p threshold, with
+       * the contacts that share a node with them, get the normal impulses
+       * that close their gaps all at once, by a direct solve of their
+       * linearized coupling (an active set keeps the impulses compressive).
+       * Frictionless contacts with no positional depth left only; returns
+       * whether it solved (else the iteration goes on as it was).
+       */
+      bool
+      solve_coupled(const double      dt,
+                    const std::size_t first,
+                    const double      threshold);
+
+      /// The same for the velocity projection: the projections whose last
+      /// impulse change exceeded @p threshold (m/s, in K-scaled units) and
+      /// their neighbours get the impulses that stop their approach at once.
+      bool
+      project_coupled(const double threshold);
+
       /// Add the contacts of slave surface @p slave against surface
       /// @p master that are not in the list yet.
       void
@@ -436,6 +458,9 @@ namespace GrainShear
       /// Position-only shifts of this step per local node.
       std::vector<dealii::Tensor<1, 2>> shift;
       std::vector<Contact>              contacts;
+      /// Per contact (or projection): its residual in the last
+      /// Gauss-Seidel pass.
+      std::vector<double> last_residual;
       /// One velocity constraint of project_velocities(): gradient weights
       /// and normal at x^(n+1), effective inverse mass, accumulated impulse.
       struct Projection
