@@ -69,12 +69,20 @@ namespace GrainShear
               << std::fixed << std::setprecision(0) << total_steps
               << " steps, will take about "
               << readable(wall + per_step * (total_steps - step))
-              << std::defaultfloat << std::endl;
+              << std::defaultfloat << (note.empty() ? "" : " (" + note + ")")
+              << std::endl;
         }
       if (wall - last_print < interval)
         return;
-      last_print       = wall;
-      const double eta = time > 0 ? wall * (end_time - time) / time : 0.;
+      // The time left at the rate since the previous line (the mean rate
+      // for the first one).
+      const bool   recent = last_print > 0 && time > last_print_time;
+      const double rate   = recent ? (wall - last_print) / (time - last_print_time) :
+                            time > 0 ? wall / time :
+                                       0.;
+      const double eta    = rate * (end_time - time);
+      last_print          = wall;
+      last_print_time     = time;
       out << "  t = " << std::fixed << std::setprecision(4) << 1e6 * time
           << " / " << 1e6 * end_time << " us, step " << step << ", wall "
           << std::setprecision(1) << wall << " s, about " << eta << " s left"

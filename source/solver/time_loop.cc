@@ -1317,6 +1317,9 @@ namespace GrainShear
                                        out_prm.progress_interval_s :
                                        0.,
                                 end_time);
+      if (with_crack)
+        progress.set_note("a lower bound: the crack-face contact costs more "
+                          "as facets fail, the progress lines follow it");
 
       const double history_dt    = 1e-6 * out_prm.history_interval_us;
       const double field_dt      = 1e-6 * out_prm.field_interval_us;

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <ostream>
+#include <string>
 
 namespace GrainShear
 {
@@ -17,7 +18,10 @@ namespace GrainShear
      * one-time costs do not count), the time to solution: the wall time per
      * step and what the whole run will take, so that a user sees at once
      * whether a run takes minutes or days (what limits Δt is printed at
-     * setup).
+     * setup). The progress lines estimate the time left from the rate since
+     * the previous line, so an estimate follows a step cost that grows
+     * (crack-face contact as facets fail); set_note() says so at the time
+     * to solution.
      */
     class Progress
     {
@@ -34,12 +38,22 @@ namespace GrainShear
       double
       elapsed() const;
 
+      /// A caveat appended to the time to solution (why it may be low).
+      void
+      set_note(const std::string &text)
+      {
+        note = text;
+      }
+
     private:
       std::ostream                               &out;
       const double                                interval;
       const double                                end_time;
       const std::chrono::steady_clock::time_point start;
       double                                      last_print = 0;
+      /// Simulated time at the last progress line (s).
+      double      last_print_time = 0;
+      std::string note;
       bool                                        estimated  = false;
       /// Wall time and step at the end of the first step (the warm-up's
       /// start); step 0 until then.
