@@ -9,6 +9,7 @@
 //
 // Usage: benchmark_elastic [steps = 300] [full | F-bar: steel kinematics]
 //                          [elastic | thermo-viscoplastic: steel model]
+//                          [width (um) = 50: 600 cells per um of width]
 // (the steel model's default here is elastic; thermo-viscoplastic times the
 // J2 law's lane-parallel elastic branch instead, the steel staying below
 // yield in this case.)
@@ -35,9 +36,11 @@ main(int argc, char **argv)
   const std::string kinematics =
     argc > 2 ? std::string("  set Kinematics = ") + argv[2] + "\n" : "";
   const std::string model = argc > 3 ? argv[3] : "elastic";
+  const std::string width = argc > 4 ? argv[4] : "50";
 
   const std::string prm_text =
-    "subsection Geometry\n subsection Stack\n  set Width = 50\n  set Specimen height = 100\n"
+    "subsection Geometry\n subsection Stack\n  set Width = " + width +
+    "\n  set Specimen height = 100\n"
     "  set Anvil layer height = 25\n  set Element size = 1\n  set Maximum element size = 1\n"
     "  set Global refinements = 1\n end\nend\n"
     "subsection Materials\n subsection Steel\n  set Model = " + model + "\n" +
