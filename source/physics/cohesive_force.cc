@@ -2,6 +2,7 @@
 #include <deal.II/base/geometry_info.h>
 #include <deal.II/base/mpi.h>
 
+#include <grainshear/physics/exchange_volume.h>
 #include <grainshear/geometry/grain_boundaries.h>
 #include <grainshear/geometry/polycrystal.h>
 #include <grainshear/geometry/stack.h>
@@ -143,6 +144,7 @@ namespace GrainShear
       // 2. Every rank gets every record (see the header for why all_gather).
       const std::vector<std::vector<double>> all =
         Utilities::MPI::all_gather(comm, mine);
+      ExchangeVolume::count(all);
 
       // 3. Per coarse pair where this rank owns side-0 faces: both sides'
       // faces, swept by overlap as in find_grain_boundary_face_pairs().

@@ -2,6 +2,7 @@
 #include <deal.II/base/geometry_info.h>
 #include <deal.II/base/mpi.h>
 
+#include <grainshear/physics/exchange_volume.h>
 #include <grainshear/physics/contact_interfaces.h>
 
 #include <algorithm>
@@ -128,6 +129,7 @@ namespace GrainShear
               }
       const auto gathered = Utilities::MPI::all_gather(
         dofs.dof_handler.get_communicator(), local);
+      ExchangeVolume::count(gathered);
 
       std::vector<std::vector<FaceRecord>> faces(surfaces.size());
       for (const auto &chunk : gathered)

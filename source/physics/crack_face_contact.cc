@@ -1,6 +1,7 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 
+#include <grainshear/physics/exchange_volume.h>
 #include <grainshear/physics/crack_face_contact.h>
 #include <grainshear/physics/grain_boundary_ties.h>
 
@@ -82,6 +83,7 @@ namespace GrainShear
                              "of both sides). Refine the specimen uniformly or "
                              "set Crack face contact = false."));
       const auto gathered = Utilities::MPI::all_gather(comm, mine);
+      ExchangeVolume::count(gathered);
       std::vector<const double *> all;
       for (const auto &g : gathered)
         for (unsigned int i = 0; i < g.size(); i += record_size)

@@ -1,6 +1,7 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 
+#include <grainshear/physics/exchange_volume.h>
 #include <grainshear/physics/facet_kinematics.h>
 #include <grainshear/physics/grain_boundary_ties.h>
 
@@ -96,6 +97,7 @@ namespace GrainShear
                              "uniformly or use Activation = intrinsic."));
       const std::vector<std::vector<double>> gathered =
         Utilities::MPI::all_gather(comm, mine);
+      ExchangeVolume::count(gathered);
       std::vector<const double *> all;
       for (const auto &v : gathered)
         for (unsigned int i = 0; i < v.size(); i += facet_size)

@@ -6,6 +6,7 @@
 #include <grainshear/geometry/stack.h>
 #include <grainshear/output/progress.h>
 #include <grainshear/output/run_summary.h>
+#include <grainshear/physics/exchange_volume.h>
 #include <grainshear/physics/lumped_mass.h>
 #include <grainshear/solver/checkpoint.h>
 #include <grainshear/solver/time_loop.h>
@@ -460,6 +461,22 @@ namespace GrainShear
               << " interface(s), "
               << contact.n_nodes() << " surface nodes, friction coefficient "
               << run_parameters.contact.friction_coefficient << std::endl;
+      {
+        // Per rank: bytes a step moves through the displacement ghost
+        // exchanges (received + sent, 8 per entry), with the couplings'
+        // extra ghosts and for the cell neighbourhood alone, and the bytes
+        // received in the couplings' setup exchanges.
+        const unsigned int n_ex = exchanges_per_step();
+        const auto all = Utilities::MPI::gather(comm, exchange_volume, 0);
+        pcout << "Ghost exchange: " << n_ex
+              << " exchanges of the displacement vector per step; per rank "
+                 "bytes per step (received + sent) with couplings / cell "
+                 "neighbourhood only / setup exchange bytes received:";
+        for (const auto &r : all)
+          pcout << " " << 8 * n_ex * (r[0] + r[1]) << "/"
+                << 8 * n_ex * (r[2] + r[3]) << "/" << r[4];
+        pcout << std::endl;
+      }
       if (run_parameters.residual_stress.enabled)
         {
           pcout << "Residual stress (cooling pre-step, "
@@ -579,6 +596,9 @@ namespace GrainShear
           contact_slot.push_back(1);
         }
       with_contact = !specs.empty();
+      Physics::ExchangeVolume::setup_bytes() = 0;
+      exchange_volume[2] = dofs.partitioner->n_ghost_indices();
+      exchange_volume[3] = dofs.partitioner->n_import_indices();
       std::vector<types::global_dof_index> extra;
       if (with_cohesive)
         extra = cohesive.collect(dofs, grain_of_coarse);
@@ -636,6 +656,24 @@ namespace GrainShear
         crack.collect(cohesive, 1e-6 * stack.width_um, comm, with_ties ? &ties : nullptr);
       cohesive.set_failed_points_free(with_crack);
       ties.set_failed_points_free(with_crack);
+      exchange_volume[0] = dofs.partitioner->n_ghost_indices();
+      exchange_volume[1] = dofs.partitioner->n_import_indices();
+      exchange_volume[4] = Physics::ExchangeVolume::setup_bytes();
+    }
+
+    unsigned int
+    TimeLoop::exchanges_per_step() const
+    {
+      // As advance() does them: the contact correction updates the ghosts
+      // of u and v, the bulk forces those of u and compress f, the velocity
+      // projection updates v; the ties, per stage, update v and compress
+      // their correction.
+      unsigned int n = 2;
+      if (with_contact)
+        n += 2 + (run_parameters.contact.velocity_projection ? 1 : 0);
+      if (with_ties)
+        n += 4;
+      return n;
     }
 
     void

@@ -404,6 +404,16 @@ namespace GrainShear
       /// the order of contact.interfaces().
       std::vector<unsigned int>               contact_slot;
       Physics::CohesiveForce::Sums            cohesive_sums; ///< local, last
+      /// Communication volume of this rank (setup_couplings(); setup
+      /// report, contrib/benchmark_exchange.sh): ghost and import entries of
+      /// the displacement partitioner with the couplings' extra ghosts
+      /// ([0], [1]) and of the cell neighbourhood alone ([2], [3]); bytes
+      /// received in the couplings' setup exchanges ([4]).
+      std::array<std::uint64_t, 5>            exchange_volume{};
+      /// Exchanges of the displacement partitioner per step (ghost updates
+      /// and compress() of u, v, f, the tie corrections).
+      unsigned int
+      exchanges_per_step() const;
       unsigned int                            field_outputs = 0;
 
       std::vector<unsigned int>
