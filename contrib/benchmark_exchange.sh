@@ -9,7 +9,8 @@
 # ghost and per import entry of the partitioner, times the exchanges of a
 # step: u, v, f, the contact and tie corrections as the time loop does
 # them), the same for the cell neighbourhood alone (what the couplings'
-# extra ghosts add is the difference), and the bytes each rank receives in
+# extra ghosts add is the difference; the grain boundaries' extras alone are
+# shown too, the contact's are the rest), and the bytes each rank receives in
 # the couplings' setup exchanges (gathers / some_to_some of the collects).
 # Build first (contrib/quickstart.sh). Usage: benchmark_exchange.sh [RANKS...]
 set -euo pipefail
@@ -18,11 +19,20 @@ cmake --build "$GRAINSHEAR_BUILD" --target grainshear -j "$GRAINSHEAR_JOBS" >/de
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 ranks=("${@:-1 2 4 8}")
+# End time (us): it bounds the sliding the contact band allows for (twice
+# the impact speed times it); END_TIME=1 makes the band the whole surfaces,
+# the redundancy route every rank had before the band.
+end_time="${END_TIME:-0.02}"
+# MESH=structured: the same stack with a structured specimen (no grain
+# boundaries), whose partition gives each rank an x-compact part of the
+# surfaces; the polycrystal's trees are its grains, in grain order, so a
+# rank's part of a surface is scattered over the width.
+mesh="${MESH:-polycrystal}"
 rough() {
   printf '  subsection %s\n   set Model = generated\n   set Mean peak spacing = 10\n   set Seed = %s\n  end\n' "$1" "$2"
 }
-printf '| ranks | width (um) | cells | bytes/step per rank, max (mean) | cell neighbourhood only, max (mean) | setup bytes received per rank, max (mean) |\n'
-printf '| ---: | ---: | ---: | ---: | ---: | ---: |\n'
+printf '| ranks | width (um) | cells | bytes/step per rank, max (mean) | cell neighbourhood only | with the grain-boundary extras only | setup bytes received per rank, max (mean) |\n'
+printf '| ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n'
 for n in ${ranks[@]}; do
   width=$((20 * n))
   cat > "$work/bench$n.prm" <<PRM
@@ -34,7 +44,7 @@ subsection Geometry
   set Element size = 0.5
   set Target interface = contact
   set Flyer interface = contact
-  set Specimen mesh = polycrystal
+  set Specimen mesh = $mesh
  end
  subsection Polycrystal
   set Mean grain size = 2
@@ -54,7 +64,7 @@ subsection Materials
 end
 subsection Solver
  subsection Time stepping
-  set End time = 1
+  set End time = $end_time
   set Maximum number of steps = 1
  end
 end
@@ -68,8 +78,8 @@ PRM
   cells=$(sed -n 's/^Mesh: \([0-9]*\) cells.*/\1/p' "$work/log$n")
   sed -n 's/^Ghost exchange: .*received: *//p' "$work/log$n" | tr ' ' '\n' | awk -F/ \
     -v n="$n" -v w="$width" -v cells="$cells" '
-    NF == 3 { k++; a += $1; b += $2; c += $3;
-              if ($1 > ma) ma = $1; if ($2 > mb) mb = $2; if ($3 > mc) mc = $3 }
-    END { printf "| %d | %d | %d | %d (%d) | %d (%d) | %d (%d) |\n",
-                 n, w, cells, ma, a / k, mb, b / k, mc, c / k }'
+    NF == 4 { k++; a += $1; b += $2; g += $3; c += $4;
+              if ($1 > ma) ma = $1; if ($2 > mb) mb = $2; if ($3 > mg) mg = $3; if ($4 > mc) mc = $4 }
+    END { printf "| %d | %d | %d | %d (%d) | %d (%d) | %d (%d) | %d (%d) |\n",
+                 n, w, cells, ma, a / k, mb, b / k, mg, g / k, mc, c / k }'
 done

@@ -60,7 +60,8 @@ namespace GrainShear
     std::vector<types::global_dof_index>
     ContactInterfaces::collect(const DofTables                  &dofs,
                                const std::vector<InterfaceSpec> &interfaces,
-                               const double                      L)
+                               const double                      L,
+                               const double                      sliding)
     {
       AssertThrow(L >= 0., ExcMessage("ContactInterfaces: period < 0."));
       specs  = interfaces;
@@ -73,6 +74,11 @@ namespace GrainShear
       member_dof_x.clear();
       member_dof_y.clear();
       kernel_active = false;
+      band_mode     = false;
+      communicator  = dofs.dof_handler.get_communicator();
+      piece_surfaces.clear();
+      surface_of_piece.clear();
+      piece_pairs.clear();
 
       // The distinct surfaces, in order of first appearance.
       std::map<types::boundary_id, unsigned int> surface_of_id;
@@ -398,11 +404,284 @@ namespace GrainShear
         spec_active.push_back(!surfaces[spec_surfaces[j][0]].kernel.nodes.empty() &&
                               !surfaces[spec_surfaces[j][1]].kernel.nodes.empty());
 
-      std::vector<types::global_dof_index> extra(member_dof_x);
-      extra.insert(extra.end(), member_dof_y.begin(), member_dof_y.end());
+      std::vector<types::global_dof_index> extra;
+      if (sliding > 0.)
+        {
+          const std::vector<char> in_band = select_band(dofs, sliding);
+          if (band_mode)
+            {
+              for (unsigned int k = 0; k < in_band.size(); ++k)
+                if (in_band[k])
+                  for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+                    {
+                      extra.push_back(member_dof_x[j]);
+                      extra.push_back(member_dof_y[j]);
+                    }
+            }
+        }
+      if (!band_mode)
+        {
+          extra = member_dof_x;
+          extra.insert(extra.end(), member_dof_y.begin(), member_dof_y.end());
+        }
       std::sort(extra.begin(), extra.end());
       extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
       return extra;
+    }
+
+    std::vector<char>
+    ContactInterfaces::select_band(const DofTables &dofs, const double sliding)
+    {
+      const unsigned int n = node_reference.size();
+      const unsigned int n_members = member_dof_x.size();
+      member_owned.assign(n_members, 0);
+      for (unsigned int j = 0; j < n_members; ++j)
+        member_owned[j] = dofs.locally_owned.is_element(member_dof_x[j]);
+      node_counted.assign(n, 0);
+      std::vector<char> has_owned(n, 0);
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          node_counted[k] = member_owned[member_start[k]];
+          for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+            has_owned[k] |= member_owned[j];
+        }
+      const double L = period;
+
+      // Per surface: which of its nodes are within the reach (reference x,
+      // minimum image) of a node of its interface with an owned DoF.
+      std::vector<std::vector<char>> selected(surfaces.size());
+      for (unsigned int i = 0; i < surfaces.size(); ++i)
+        selected[i].assign(surfaces[i].kernel.nodes.size(), 0);
+      for (unsigned int j = 0; j < specs.size(); ++j)
+        {
+          if (!spec_active[j])
+            continue;
+          double              h_max = 0.;
+          std::vector<double> owned_x;
+          for (const unsigned int i : spec_surfaces[j])
+            {
+              const auto        &nodes = surfaces[i].kernel.nodes;
+              const unsigned int m     = nodes.size();
+              const unsigned int n_seg = surfaces[i].kernel.periodic ? m : m - 1;
+              for (unsigned int p = 0; p < n_seg; ++p)
+                h_max = std::max(h_max,
+                                 std::abs(minimum_image(node_reference[nodes[(p + 1) % m]][0] -
+                                                          node_reference[nodes[p]][0],
+                                                        L)));
+              for (const unsigned int k : nodes)
+                if (has_owned[k])
+                  owned_x.push_back(node_reference[k][0]);
+            }
+          std::sort(owned_x.begin(), owned_x.end());
+          const double reach = 6. * h_max + sliding;
+          for (const unsigned int i : spec_surfaces[j])
+            {
+              surfaces[i].reach = std::max(surfaces[i].reach, 3. * h_max);
+              if (owned_x.empty())
+                continue;
+              const auto &nodes = surfaces[i].kernel.nodes;
+              for (unsigned int p = 0; p < nodes.size(); ++p)
+                {
+                  const double x  = node_reference[nodes[p]][0];
+                  const auto   it = std::lower_bound(owned_x.begin(), owned_x.end(), x);
+                  double       d  = std::numeric_limits<double>::max();
+                  // The neighbours in the sorted list, and across the wrap.
+                  for (const double y : {it != owned_x.end() ? *it : owned_x.front(),
+                                         it != owned_x.begin() ? *(it - 1) : owned_x.back(),
+                                         owned_x.front(),
+                                         owned_x.back()})
+                    d = std::min(d, std::abs(minimum_image(x - y, L)));
+                  if (d <= reach)
+                    selected[i][p] = 1;
+                }
+            }
+        }
+
+      // Pieces: the runs of selected nodes along each chain (cyclic for a
+      // periodic surface), open surfaces with their end neighbours.
+      std::vector<char> in_band(n, 0);
+      bool              partial = false;
+      for (unsigned int i = 0; i < surfaces.size(); ++i)
+        {
+          Surface           &S     = surfaces[i];
+          const auto        &nodes = S.kernel.nodes;
+          const unsigned int m     = nodes.size();
+          S.piece.assign(m, -1);
+          S.position_in_piece.assign(m, -1);
+          S.pieces.clear();
+          const auto &sel = selected[i];
+          unsigned int n_sel = std::count(sel.begin(), sel.end(), 1);
+          if (n_sel == 0)
+            {
+              // A surface of an active interface this rank does not reach.
+              for (unsigned int j = 0; j < specs.size(); ++j)
+                if (spec_active[j] &&
+                    (spec_surfaces[j][0] == i || spec_surfaces[j][1] == i))
+                  partial = true;
+              continue;
+            }
+          const auto add_piece = [&](const ContactSurface &c) {
+            S.pieces.push_back(piece_surfaces.size());
+            piece_surfaces.push_back(c);
+            surface_of_piece.push_back(i);
+          };
+          if (n_sel == m)
+            {
+              for (unsigned int p = 0; p < m; ++p)
+                {
+                  S.piece[p]             = piece_surfaces.size();
+                  S.position_in_piece[p] = p;
+                  in_band[nodes[p]]      = 1;
+                }
+              add_piece(S.kernel);
+              continue;
+            }
+          partial = true;
+          // Start the walk after an unselected node (periodic) or at 0.
+          unsigned int first = 0;
+          if (S.kernel.periodic)
+            while (sel[first])
+              ++first;
+          for (unsigned int q = 0; q < m;)
+            {
+              const unsigned int p = S.kernel.periodic ? (first + q) % m : q;
+              if (!sel[p])
+                {
+                  ++q;
+                  continue;
+                }
+              ContactSurface c;
+              c.outward = S.kernel.outward;
+              const unsigned int a = p;
+              while (q < m && sel[S.kernel.periodic ? (first + q) % m : q])
+                {
+                  const unsigned int r = S.kernel.periodic ? (first + q) % m : q;
+                  S.piece[r]             = piece_surfaces.size();
+                  S.position_in_piece[r] = c.nodes.size();
+                  c.nodes.push_back(nodes[r]);
+                  in_band[nodes[r]] = 1;
+                  ++q;
+                }
+              const unsigned int b = S.kernel.periodic ? (first + q - 1) % m : q - 1;
+              if (S.kernel.periodic)
+                {
+                  c.before = nodes[(a + m - 1) % m];
+                  c.after  = nodes[(b + 1) % m];
+                }
+              else
+                {
+                  c.before = a > 0 ? nodes[a - 1] : S.kernel.before;
+                  c.after  = b + 1 < m ? nodes[b + 1] : S.kernel.after;
+                }
+              for (const unsigned int e : {c.before, c.after})
+                if (e != ContactSurface::no_node)
+                  in_band[e] = 1;
+              add_piece(c);
+            }
+        }
+      band_mode = Utilities::MPI::max(partial ? 1u : 0u, communicator) > 0;
+      if (!band_mode)
+        {
+          for (auto &S : surfaces)
+            {
+              S.piece.clear();
+              S.position_in_piece.clear();
+              S.pieces.clear();
+            }
+          piece_surfaces.clear();
+          surface_of_piece.clear();
+          node_in_band.clear();
+        }
+      else
+        {
+          // Every pair of pieces of an interface's two surfaces.
+          for (unsigned int j = 0; j < specs.size(); ++j)
+            if (spec_active[j])
+              for (const unsigned int a : surfaces[spec_surfaces[j][0]].pieces)
+                for (const unsigned int b : surfaces[spec_surfaces[j][1]].pieces)
+                  piece_pairs.push_back({a, b});
+          node_in_band = in_band;
+        }
+      return in_band;
+    }
+
+    unsigned int
+    ContactInterfaces::n_local_nodes() const
+    {
+      if (!band_mode)
+        return node_reference.size();
+      return std::count(node_in_band.begin(), node_in_band.end(), 1);
+    }
+
+    void
+    ContactInterfaces::check_band() const
+    {
+      // The pieces' end nodes must stay beyond the contact distance of the
+      // nodes with owned DoFs (current x, minimum image).
+      for (unsigned int j = 0; j < specs.size(); ++j)
+        {
+          if (!spec_active[j])
+            continue;
+          for (const unsigned int i : spec_surfaces[j])
+            for (const unsigned int c : surfaces[i].pieces)
+              {
+                const auto &piece = piece_surfaces[c];
+                if (piece.periodic)
+                  continue;
+                for (const unsigned int e : {piece.nodes.front(), piece.nodes.back()})
+                  for (const unsigned int t : spec_surfaces[j])
+                    {
+                      const Surface &T = surfaces[t];
+                      for (unsigned int p = 0; p < T.kernel.nodes.size(); ++p)
+                        {
+                          const unsigned int k = T.kernel.nodes[p];
+                          if (T.piece[p] < 0)
+                            continue;
+                          bool owned = false;
+                          for (unsigned int m = member_start[k]; m < member_start[k + 1]; ++m)
+                            owned |= member_owned[m];
+                          if (!owned)
+                            continue;
+                          const double d = std::abs(minimum_image(
+                            node_position[k][0] - node_position[e][0], period));
+                          AssertThrow(
+                            d >= T.reach,
+                            ExcMessage(
+                              "ContactInterfaces: the surfaces of interface '" +
+                              specs[j].name + "' slid further than the ghost "
+                              "band allows (a node at reference x = " +
+                              std::to_string(1e6 * node_reference[k][0]) +
+                              " um came within " + std::to_string(1e6 * d) +
+                              " um of the end of the band); the band's "
+                              "sliding allowance comes from the impact "
+                              "velocity and the end time (doc/contact_kernel.md, "
+                              "\"Ghost band\")."));
+                        }
+                    }
+              }
+        }
+    }
+
+    void
+    ContactInterfaces::reduce_penetration(const MPI_Comm comm)
+    {
+      double local[2] = {0., kernel_result.converged ? 0. : 1.};
+      if (kernel_active)
+        for (const auto &S : surfaces)
+          for (unsigned int p = 0; p < S.piece.size(); ++p)
+            if (S.piece[p] >= 0 && node_counted[S.kernel.nodes[p]])
+              {
+                const double gap =
+                  kernel_result.surfaces[S.piece[p]][S.position_in_piece[p]].gap;
+                if (gap < 0.)
+                  local[0] = std::max(local[0], -gap);
+              }
+      double global[2];
+      Utilities::MPI::max(ArrayView<const double>(local, 2),
+                          comm,
+                          ArrayView<double>(global, 2));
+      band_max_penetration = global[0];
+      band_converged       = global[1] == 0.;
     }
 
     void
@@ -418,18 +697,28 @@ namespace GrainShear
       member_local_x.resize(n_members);
       member_local_y.resize(n_members);
       member_mass.resize(n_members);
-      for (unsigned int j = 0; j < n_members; ++j)
-        {
-          member_local_x[j] = dofs.local_index(member_dof_x[j]);
-          member_local_y[j] = dofs.local_index(member_dof_y[j]);
-          member_mass[j]    = mass.local_element(member_local_x[j]);
-        }
       const unsigned int n = node_reference.size();
+      for (unsigned int k = 0; k < n; ++k)
+        for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+          {
+            if (band_mode && !node_in_band[k])
+              {
+                member_local_x[j] = member_local_y[j] =
+                  numbers::invalid_unsigned_int;
+                member_mass[j] = 0.;
+                continue;
+              }
+            member_local_x[j] = dofs.local_index(member_dof_x[j]);
+            member_local_y[j] = dofs.local_index(member_dof_y[j]);
+            member_mass[j]    = mass.local_element(member_local_x[j]);
+          }
       node_mass.assign(n, 0.);
       node_position.assign(n, Tensor<1, 2>());
       node_velocity.assign(n, Tensor<1, 2>());
       for (unsigned int k = 0; k < n; ++k)
         {
+          if (band_mode && !node_in_band[k])
+            continue;
           for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
             node_mass[k] += member_mass[j];
           AssertThrow(node_mass[k] > 0.,
@@ -458,12 +747,19 @@ namespace GrainShear
               }
             pairs.push_back({k[0], k[1]});
           }
+      if (band_mode)
+        {
+          kernel_surfaces = piece_surfaces;
+          pairs           = piece_pairs;
+        }
       kernel_active       = !pairs.empty();
       velocity_projection = parameters.velocity_projection;
       kernel_result       = ContactResult();
       if (kernel_active)
         kernel.reinit(parameters, kernel_surfaces, pairs, period, kernel_result);
-      account = ContactAccount();
+      account              = ContactAccount();
+      band_max_penetration = 0.;
+      band_converged       = true;
     }
 
     double
@@ -475,6 +771,8 @@ namespace GrainShear
       account.step_work = 0.;
       u.update_ghost_values();
       v.update_ghost_values();
+      if (band_mode)
+        return correct_band(u, v, f, dt);
       if (!kernel_active)
         return 0.;
       gather_nodes(u, v);
@@ -523,12 +821,73 @@ namespace GrainShear
       return kernel_result.max_penetration;
     }
 
+    double
+    ContactInterfaces::correct_band(VectorType       &u,
+                                    VectorType       &v,
+                                    const VectorType &f,
+                                    const double      dt)
+    {
+      // Each rank corrects its band and keeps the increments of the DoFs it
+      // owns; the sums every rank used to make alike are reduced.
+      double sums[2] = {0., 0.}; // work m Δv · v', loss ½ m |Δv|²
+      if (kernel_active)
+        {
+          gather_nodes(u, v);
+          check_band();
+          kernel.correct({make_array_view(node_position),
+                          make_array_view(node_velocity),
+                          make_array_view(node_mass),
+                          dt},
+                         kernel_result);
+          const auto &ids = kernel_result.node_ids;
+          for (unsigned int l = 0; l < ids.size(); ++l)
+            {
+              const Tensor<1, 2> &dv = kernel_result.velocity_increment[l];
+              const Tensor<1, 2> &ds = kernel_result.position_increment[l];
+              if (dv.norm_square() == 0. && ds.norm_square() == 0.)
+                continue;
+              const unsigned int k = ids[l];
+              for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+                {
+                  if (!member_owned[j])
+                    continue;
+                  const unsigned int ix = member_local_x[j], iy = member_local_y[j];
+                  double &vx = v.local_element(ix);
+                  double &vy = v.local_element(iy);
+                  vx += dv[0];
+                  vy += dv[1];
+                  sums[0] += member_mass[j] * (vx * dv[0] + vy * dv[1]);
+                  sums[1] += 0.5 * member_mass[j] * dv.norm_square();
+                  account.owned_loss +=
+                    f.local_element(ix) * (0.5 * dt * dv[0] + ds[0]) +
+                    f.local_element(iy) * (0.5 * dt * dv[1] + ds[1]);
+                  u.local_element(ix) += dt * dv[0] + ds[0];
+                  u.local_element(iy) += dt * dv[1] + ds[1];
+                }
+            }
+        }
+      reduce_penetration(communicator);
+      if (!band_converged)
+        ++account.unconverged_steps;
+      Utilities::MPI::sum(ArrayView<const double>(sums, 2),
+                          communicator,
+                          ArrayView<double>(sums, 2));
+      account.step_work = sums[0];
+      account.loss += sums[1];
+      account.work += account.step_work;
+      u.update_ghost_values();
+      v.update_ghost_values();
+      return band_max_penetration;
+    }
+
     void
     ContactInterfaces::gather_nodes(const VectorType &u, const VectorType &v)
     {
       const unsigned int n = node_reference.size();
       for (unsigned int k = 0; k < n; ++k)
         {
+          if (band_mode && !node_in_band[k])
+            continue;
           Tensor<1, 2> mu, mv;
           for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
             {
@@ -548,6 +907,12 @@ namespace GrainShear
                                           VectorType       &v,
                                           const double      dt)
     {
+      if (band_mode)
+        {
+          if (velocity_projection)
+            project_velocities_band(u, v, dt);
+          return;
+        }
       if (!kernel_active || !velocity_projection)
         return;
       v.update_ghost_values();
@@ -586,6 +951,51 @@ namespace GrainShear
       account.work += work;
     }
 
+    void
+    ContactInterfaces::project_velocities_band(const VectorType &u,
+                                               VectorType       &v,
+                                               const double      dt)
+    {
+      v.update_ghost_values();
+      double sums[2] = {0., 0.}; // work, ½ m |Δv|²
+      if (kernel_active)
+        {
+          gather_nodes(u, v);
+          kernel.project_velocities({make_array_view(node_position),
+                                     make_array_view(node_velocity),
+                                     make_array_view(node_mass),
+                                     dt},
+                                    kernel_result);
+          const auto &ids = kernel_result.node_ids;
+          for (unsigned int l = 0; l < ids.size(); ++l)
+            {
+              const Tensor<1, 2> &dv = kernel_result.velocity_increment[l];
+              if (dv.norm_square() == 0.)
+                continue;
+              const unsigned int k = ids[l];
+              for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+                {
+                  if (!member_owned[j])
+                    continue;
+                  double &vx = v.local_element(member_local_x[j]);
+                  double &vy = v.local_element(member_local_y[j]);
+                  vx += dv[0];
+                  vy += dv[1];
+                  sums[0] += member_mass[j] * (vx * dv[0] + vy * dv[1]);
+                  sums[1] += 0.5 * member_mass[j] * dv.norm_square();
+                }
+            }
+        }
+      Utilities::MPI::sum(ArrayView<const double>(sums, 2),
+                          communicator,
+                          ArrayView<double>(sums, 2));
+      account.last_projection_loss = sums[1];
+      account.loss += sums[1];
+      account.step_work += sums[0];
+      account.work += sums[0];
+      v.update_ghost_values();
+    }
+
     double
     ContactInterfaces::loss(const MPI_Comm comm) const
     {
@@ -605,10 +1015,15 @@ namespace GrainShear
       for (const auto &e : kernel_result.log)
         {
           const Surface *surface = nullptr;
-          for (const auto &t : surfaces)
-            if (t.kernel_index == int(e.slave_surface))
-              surface = &t;
-          const unsigned int k = surface->kernel.nodes[e.slave];
+          if (band_mode)
+            surface = &surfaces[surface_of_piece[e.slave_surface]];
+          else
+            for (const auto &t : surfaces)
+              if (t.kernel_index == int(e.slave_surface))
+                surface = &t;
+          const unsigned int k =
+            band_mode ? piece_surfaces[e.slave_surface].nodes[e.slave] :
+                        surface->kernel.nodes[e.slave];
           out << step << ',' << 1e6 * time << ',' << int(surface->boundary_id)
               << ',' << 1e6 * node_reference[k][0] << ','
               << 1e6 * node_position[k][0] << ',' << e.master_a << ','
@@ -632,6 +1047,8 @@ namespace GrainShear
     std::vector<ContactInterfaces::InterfaceMeasures>
     ContactInterfaces::measure(const VectorType &u) const
     {
+      if (band_mode)
+        return measure_band(u);
       std::vector<InterfaceMeasures> out(specs.size());
       if (!kernel_active || kernel_result.surfaces.empty())
         return out;
@@ -687,9 +1104,74 @@ namespace GrainShear
       return out;
     }
 
+    std::vector<ContactInterfaces::InterfaceMeasures>
+    ContactInterfaces::measure_band(const VectorType &u) const
+    {
+      // What measure() sums over whole surfaces, summed over the nodes each
+      // rank counts: per interface and side the force (x, y), the length in
+      // contact and the length-weighted x displacement; the penetration's
+      // maximum.
+      const unsigned int  n_specs = specs.size();
+      std::vector<double> sums(8 * n_specs, 0.), maxima(n_specs, 0.);
+      const bool have_result = kernel_active && !kernel_result.surfaces.empty();
+      for (unsigned int j = 0; j < n_specs; ++j)
+        {
+          if (!spec_active[j] || !have_result)
+            continue;
+          for (unsigned int t = 0; t < 2; ++t)
+            {
+              const Surface &s = surfaces[spec_surfaces[j][t]];
+              for (unsigned int p = 0; p < s.piece.size(); ++p)
+                {
+                  const unsigned int k = s.kernel.nodes[p];
+                  if (s.piece[p] < 0 || !node_counted[k])
+                    continue;
+                  const auto &r =
+                    kernel_result.surfaces[s.piece[p]][s.position_in_piece[p]];
+                  sums[8 * j + 2 * t] += r.force[0];
+                  sums[8 * j + 2 * t + 1] += r.force[1];
+                  if (r.status & (ContactStatus::slave | ContactStatus::master))
+                    sums[8 * j + 4 + t] += s.tributary_length[p];
+                  if (r.gap < 0.)
+                    maxima[j] = std::max(maxima[j], -r.gap);
+                  double mu = 0.;
+                  for (unsigned int m = member_start[k]; m < member_start[k + 1]; ++m)
+                    mu += member_mass[m] * u.local_element(member_local_x[m]);
+                  sums[8 * j + 6 + t] += s.tributary_length[p] * mu / node_mass[k];
+                }
+            }
+        }
+      Utilities::MPI::sum(ArrayView<const double>(sums), communicator, ArrayView<double>(sums));
+      Utilities::MPI::max(ArrayView<const double>(maxima), communicator, ArrayView<double>(maxima));
+      std::vector<InterfaceMeasures> out(n_specs);
+      for (unsigned int j = 0; j < n_specs; ++j)
+        {
+          if (!spec_active[j])
+            continue;
+          auto          &m = out[j];
+          const Surface *side[2] = {&surfaces[spec_surfaces[j][0]],
+                                    &surfaces[spec_surfaces[j][1]]};
+          const double  *q = &sums[8 * j];
+          m.contact_area_fraction =
+            0.5 * q[4] / side[0]->length + 0.5 * q[5] / side[1]->length;
+          m.max_penetration     = maxima[j];
+          const double width    = period > 0. ? period : side[0]->length;
+          m.normal_traction     = 0.5 * (q[3] - q[1]) / width;
+          const unsigned int ss = side[0]->body == 1 && side[1]->body != 1 ? 0 : 1;
+          m.shear_traction      = 0.5 * (q[2 * ss] - q[2 * (1 - ss)]) / width;
+          m.friction_coefficient = m.normal_traction > 0. ?
+                                     std::abs(m.shear_traction) / m.normal_traction :
+                                     0.;
+          m.sliding = q[7] / side[1]->length - q[6] / side[0]->length;
+        }
+      return out;
+    }
+
     bool
     ContactInterfaces::penetration_exceeded(const double tolerance) const
     {
+      if (band_mode)
+        return band_max_penetration > tolerance;
       return kernel_active && kernel_result.max_penetration > tolerance;
     }
 
@@ -697,6 +1179,44 @@ namespace GrainShear
     ContactInterfaces::penetration_diagnostic() const
     {
       std::ostringstream s;
+      if (band_mode)
+        {
+          // Collective: the rank that counts the deepest node says where.
+          std::string here;
+          for (unsigned int i = 0; i < surfaces.size() && here.empty(); ++i)
+            {
+              const Surface &S = surfaces[i];
+              for (unsigned int p = 0; p < S.piece.size() && kernel_active; ++p)
+                {
+                  const unsigned int k = S.kernel.nodes[p];
+                  if (S.piece[p] < 0 || !node_counted[k])
+                    continue;
+                  const double gap =
+                    kernel_result.surfaces[S.piece[p]][S.position_in_piece[p]].gap;
+                  if (gap < 0. && -gap >= band_max_penetration)
+                    {
+                      std::string name;
+                      for (unsigned int j = 0; j < specs.size(); ++j)
+                        if (spec_surfaces[j][0] == i || spec_surfaces[j][1] == i)
+                          name = specs[j].name;
+                      s << "contact penetration " << band_max_penetration
+                        << " m on interface '" << name
+                        << "', surface (boundary id) " << int(S.boundary_id)
+                        << ", node at reference x = " << node_reference[k][0] * 1e6
+                        << " um, y = " << node_reference[k][1] * 1e6
+                        << " um (current x = " << node_position[k][0] * 1e6
+                        << " um), after " << kernel_result.n_sweeps << " sweep(s)"
+                        << (band_converged ? "" : ", not converged");
+                      here = s.str();
+                      break;
+                    }
+                }
+            }
+          for (const auto &r : Utilities::MPI::all_gather(communicator, here))
+            if (!r.empty())
+              return r;
+          return "contact penetration " + std::to_string(band_max_penetration) + " m";
+        }
       if (!kernel_active)
         return "no active contact interface";
       const unsigned int ks = kernel_result.max_penetration_surface;
@@ -728,6 +1248,25 @@ namespace GrainShear
       field = 0.;
       if (!kernel_active)
         return;
+      if (band_mode)
+        {
+          for (const auto &s : surfaces)
+            for (unsigned int p = 0; p < s.piece.size(); ++p)
+              {
+                if (s.piece[p] < 0)
+                  continue;
+                const auto &r =
+                  kernel_result.surfaces[s.piece[p]][s.position_in_piece[p]];
+                const unsigned int k = s.kernel.nodes[p];
+                for (unsigned int j = member_start[k]; j < member_start[k + 1]; ++j)
+                  {
+                    field.local_element(member_local_x[j]) = r.status;
+                    field.local_element(member_local_y[j]) =
+                      r.normal_force / s.tributary_length[p];
+                  }
+              }
+          return;
+        }
       for (const auto &s : surfaces)
         {
           if (s.kernel_index < 0)

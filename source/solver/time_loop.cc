@@ -460,7 +460,9 @@ namespace GrainShear
         pcout << "Contact: " << contact.interfaces().size()
               << " interface(s), "
               << contact.n_nodes() << " surface nodes, friction coefficient "
-              << run_parameters.contact.friction_coefficient << std::endl;
+              << run_parameters.contact.friction_coefficient
+              << (contact.banded() ? "; ghost band of the surfaces per rank" : "")
+              << std::endl;
       {
         // Per rank: bytes a step moves through the displacement ghost
         // exchanges (received + sent, 8 per entry), with the couplings'
@@ -471,10 +473,12 @@ namespace GrainShear
         pcout << "Ghost exchange: " << n_ex
               << " exchanges of the displacement vector per step; per rank "
                  "bytes per step (received + sent) with couplings / cell "
-                 "neighbourhood only / setup exchange bytes received:";
+                 "neighbourhood only / with the grain boundaries' extras only "
+                 "/ setup exchange bytes received:";
         for (const auto &r : all)
           pcout << " " << 8 * n_ex * (r[0] + r[1]) << "/"
-                << 8 * n_ex * (r[2] + r[3]) << "/" << r[4];
+                << 8 * n_ex * (r[2] + r[3]) << "/" << 8 * n_ex * (r[5] + r[6])
+                << "/" << r[4];
         pcout << std::endl;
       }
       if (run_parameters.residual_stress.enabled)
@@ -610,10 +614,21 @@ namespace GrainShear
           const auto more = ties.collect(dofs, cohesive);
           extra.insert(extra.end(), more.begin(), more.end());
         }
+      // The grain boundaries' extras first, to count what each coupling adds.
+      dofs.add_ghost_indices(extra);
+      exchange_volume[5] = dofs.partitioner->n_ghost_indices();
+      exchange_volume[6] = dofs.partitioner->n_import_indices();
+      extra.clear();
       if (with_contact)
         {
+          // Ghost band (doc/contact_kernel.md, "Ghost band"): the surfaces
+          // slide against each other by at most the run's displacement,
+          // bounded by twice the impact speed times the end time.
+          const double sliding =
+            2. * run_parameters.loading.flyer_velocity().norm() * 1e-6 *
+            run_parameters.time_stepping.end_time_us;
           const auto more =
-            contact.collect(dofs, specs, 1e-6 * stack.width_um);
+            contact.collect(dofs, specs, 1e-6 * stack.width_um, sliding);
           extra.insert(extra.end(), more.begin(), more.end());
         }
       dofs.add_ghost_indices(extra);
@@ -669,8 +684,11 @@ namespace GrainShear
       // projection updates v; the ties, per stage, update v and compress
       // their correction.
       unsigned int n = 2;
+      // With the contact's ghost band, the correction updates u and v
+      // again after it, the projection v.
       if (with_contact)
-        n += 2 + (run_parameters.contact.velocity_projection ? 1 : 0);
+        n += (2 + (run_parameters.contact.velocity_projection ? 1 : 0)) *
+             (contact.banded() ? 2 : 1);
       if (with_ties)
         n += 4;
       return n;

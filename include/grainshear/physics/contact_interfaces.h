@@ -23,12 +23,19 @@ namespace GrainShear
      * A contact surface is the set of boundary faces with one boundary id
      * (Geometry::BoundaryId: target_top = 5, specimen_bottom = 6,
      * specimen_top = 7, flyer_bottom = 8); an interface is a pair of
-     * surfaces, lower and upper. The surfaces are small (1e3-1e4 nodes), so
-     * the MPI route is redundancy: every rank has every surface DoF as a
-     * ghost, gathers the same kernel input in the same (geometric, hence
-     * rank-independent) order, runs the same kernel and applies the
-     * increments to its local entries (owned and ghost alike, so the ghosts
-     * stay consistent without communication).
+     * surfaces, lower and upper. Two MPI routes (doc/contact_kernel.md,
+     * "Ghost band"):
+     *  - redundancy (collect() without a reach, or a reach that takes in
+     *    the whole surfaces on every rank): every rank has every surface DoF
+     *    as a ghost, gathers the same kernel input in the same (geometric,
+     *    hence rank-independent) order, runs the same kernel and applies the
+     *    increments to its local entries (owned and ghost alike, so the
+     *    ghosts stay consistent without communication);
+     *  - a ghost band: each rank has as ghosts only the surface nodes within
+     *    the reach (in x, periodic) of the surface nodes it owns, runs the
+     *    kernel on those pieces of the surfaces, applies the increments to
+     *    its owned entries and updates the ghosts; sums and maxima over the
+     *    surfaces are reductions over the nodes each rank owns.
      *
      * Kernel nodes: vertices of a surface at the same reference point
      * (modulo the period L) are merged into one kernel node: the periodic
@@ -96,10 +103,33 @@ namespace GrainShear
        * 0 for no periodicity. A surface absent from the mesh (no faces)
        * leaves its interface inactive (measures all 0).
        */
+      /**
+       * With @p sliding > 0 (m): the ghost band. Each rank keeps, of each
+       * interface, the nodes of both surfaces whose reference x lies within
+       * the reach R = 6 h_max + @p sliding of a node with a DoF it owns
+       * (h_max the longest face of the interface's surfaces; minimum image
+       * in x), and returns only their DoFs. @p sliding bounds how far the
+       * two surfaces slide against each other in the run: correct() stops
+       * the run if a band no longer holds what its owned nodes can reach.
+       * Where the reach takes in whole surfaces on every rank, or with
+       * @p sliding = 0, every rank has everything (redundancy, as above).
+       */
       std::vector<types::global_dof_index>
       collect(const DofTables                  &dofs,
               const std::vector<InterfaceSpec> &interfaces,
-              const double                      period);
+              const double                      period,
+              const double                      sliding = 0.);
+
+      /// Whether the ghost band is in use (the same on every rank).
+      bool
+      banded() const
+      {
+        return band_mode;
+      }
+
+      /// Kernel nodes this rank holds (the band; all nodes without one).
+      unsigned int
+      n_local_nodes() const;
 
       /**
        * Phase 2, after dofs.add_ghost_indices() and after the lumped
@@ -295,7 +325,39 @@ namespace GrainShear
         std::vector<double>    tributary_length; ///< per surface node (m)
         double                 length = 0.; ///< Σ tributary lengths (m)
         int                    kernel_index = -1; ///< in the kernel list
+        /// Ghost band: per surface node, the kernel surface (piece) that
+        /// holds it and its position there, or −1 (not in the band).
+        std::vector<int>       piece, position_in_piece;
+        /// Ghost band: its pieces (kernel surfaces), and the reach (m).
+        std::vector<unsigned int> pieces;
+        double                 reach = 0.;
       };
+
+      /// Ghost band: split the surfaces into the pieces this rank holds
+      /// (collect()); returns the nodes of the band (pieces and their end
+      /// neighbours).
+      std::vector<char>
+      select_band(const DofTables &dofs, const double sliding);
+
+      /// Ghost band: correct() and project_velocities() (collective).
+      double
+      correct_band(VectorType &u, VectorType &v, const VectorType &f, const double dt);
+      void
+      project_velocities_band(const VectorType &u, VectorType &v, const double dt);
+
+      /// Ghost band: measure() (collective).
+      std::vector<InterfaceMeasures>
+      measure_band(const VectorType &u) const;
+
+      /// Ghost band: stop if a band piece's end has come within the contact
+      /// distance of a node this rank owns (the band did not follow).
+      void
+      check_band() const;
+
+      /// Ghost band: the largest penetration over the nodes this rank
+      /// counts, and whether its sweeps converged, reduced over the ranks.
+      void
+      reduce_penetration(const MPI_Comm comm);
 
       std::vector<InterfaceSpec> specs;
       /// Per spec: index of its lower and upper surface in @p surfaces, and
@@ -324,6 +386,21 @@ namespace GrainShear
       bool                       kernel_active = false;
       bool                       velocity_projection = true;
       ContactAccount             account;
+
+      /// Ghost band (band_mode): the kernel surfaces (pieces) of this rank
+      /// and their Surface; per node whether it is in the band, and whether
+      /// this rank counts it in sums (its first member is owned); per
+      /// member whether this rank owns its x DoF.
+      bool                         band_mode = false;
+      std::vector<ContactSurface>  piece_surfaces;
+      std::vector<unsigned int>    surface_of_piece;
+      std::vector<char>            node_in_band, node_counted, member_owned;
+      std::vector<ContactPair>     piece_pairs;
+      /// Ghost band: the reduced largest penetration and convergence of the
+      /// last correct(), and where (for the diagnostic: surface, position).
+      double                       band_max_penetration = 0.;
+      bool                         band_converged       = true;
+      MPI_Comm                     communicator         = MPI_COMM_WORLD;
     };
   } // namespace Physics
 } // namespace GrainShear

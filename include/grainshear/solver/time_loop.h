@@ -408,8 +408,9 @@ namespace GrainShear
       /// report, contrib/benchmark_exchange.sh): ghost and import entries of
       /// the displacement partitioner with the couplings' extra ghosts
       /// ([0], [1]) and of the cell neighbourhood alone ([2], [3]); bytes
-      /// received in the couplings' setup exchanges ([4]).
-      std::array<std::uint64_t, 5>            exchange_volume{};
+      /// received in the couplings' setup exchanges ([4]); ghost and import
+      /// entries with the grain boundaries' extra ghosts alone ([5], [6]).
+      std::array<std::uint64_t, 7>            exchange_volume{};
       /// Exchanges of the displacement partitioner per step (ghost updates
       /// and compress() of u, v, f, the tie corrections).
       unsigned int
