@@ -141,21 +141,56 @@ namespace GrainShear
             }
         }
 
-      // 2. Every rank gets every record (see the header for why all_gather).
-      const std::vector<std::vector<double>> all =
-        Utilities::MPI::all_gather(comm, mine);
-      ExchangeVolume::count(all);
-
-      // 3. Per coarse pair where this rank owns side-0 faces: both sides'
-      // faces, swept by overlap as in find_grain_boundary_face_pairs().
-      std::map<unsigned int, std::array<std::vector<Face>, 2>> lists;
+      // 2. Side-1 records go only to the ranks that own side-0 faces of the
+      // same coarse pair (they build its facets): which ranks those are,
+      // every rank learns from a gather of the pair numbers alone (one
+      // unsigned int per pair and rank, not 8 doubles per face); the
+      // records themselves travel point to point (some_to_some).
+      std::vector<unsigned int> side0_pairs, side1_pairs;
       for (unsigned int i = 0; i < mine.size(); i += record_size)
-        if (mine[i + 1] == 0.)
-          lists[static_cast<unsigned int>(mine[i])];
-      for (unsigned int r = 0; r < all.size(); ++r)
-        for (unsigned int i = 0; i < all[r].size(); i += record_size)
+        (mine[i + 1] == 0. ? side0_pairs : side1_pairs)
+          .push_back(static_cast<unsigned int>(mine[i]));
+      for (auto *list : {&side0_pairs, &side1_pairs})
+        {
+          std::sort(list->begin(), list->end());
+          list->erase(std::unique(list->begin(), list->end()), list->end());
+        }
+      const std::vector<std::vector<unsigned int>> side0_of_rank =
+        Utilities::MPI::all_gather(comm, side0_pairs);
+      ExchangeVolume::count(side0_of_rank);
+      std::map<unsigned int, std::vector<unsigned int>> homes; // pair -> ranks
+      for (unsigned int r = 0; r < side0_of_rank.size(); ++r)
+        if (r != me)
+          for (const unsigned int p : side0_of_rank[r])
+            if (std::binary_search(side1_pairs.begin(), side1_pairs.end(), p))
+              homes[p].push_back(r);
+      std::map<unsigned int, std::vector<double>> to_send;
+      for (unsigned int i = 0; i < mine.size(); i += record_size)
+        if (mine[i + 1] == 1.)
           {
-            const double *x  = &all[r][i];
+            const auto it = homes.find(static_cast<unsigned int>(mine[i]));
+            if (it != homes.end())
+              for (const unsigned int r : it->second)
+                to_send[r].insert(to_send[r].end(),
+                                  mine.begin() + i,
+                                  mine.begin() + i + record_size);
+          }
+      std::map<unsigned int, std::vector<double>> received =
+        Utilities::MPI::some_to_some(comm, to_send);
+      ExchangeVolume::count(received);
+      received[me] = mine;
+
+      // 3. Per coarse pair where this rank owns side-0 faces: its side-0
+      // faces and all side-1 faces, swept by overlap as in
+      // find_grain_boundary_face_pairs() (the sweep over two sorted lists
+      // of disjoint intervals finds every overlap, gaps or not).
+      std::map<unsigned int, std::array<std::vector<Face>, 2>> lists;
+      for (const unsigned int p : side0_pairs)
+        lists[p];
+      for (const auto &[r, records] : received)
+        for (unsigned int i = 0; i < records.size(); i += record_size)
+          {
+            const double *x  = &records[i];
             const auto    it = lists.find(static_cast<unsigned int>(x[0]));
             if (it == lists.end())
               continue;

@@ -56,12 +56,11 @@ namespace GrainShear
      * [t0, t1] along the side-0 coarse face, the global DoF indices of the
      * face's two nodes x 2 components already resolved to periodic masters
      * with DofTables::master() by the owner, who is the only one that knows
-     * the constraints), and Utilities::MPI::all_gather gives every rank all
-     * records. Why all_gather: the grain boundaries hold O(√N) faces (8
-     * doubles each; about 13 MB at 2e5 faces, at setup only), so the
-     * simplest exchange is cheap; a some_to_some keyed by a home rank of the
-     * coarse pair is the upgrade if that ever matters. Each rank then pairs
-     * the faces of the coarse pairs where it owns side-0 faces by overlap,
+     * the constraints); every rank gathers only which coarse pairs each
+     * rank owns side-0 faces of (one number per pair), and sends its side-1
+     * records to those ranks alone (Utilities::MPI::some_to_some). Each
+     * rank then pairs its side-0 faces of a coarse pair with the pair's
+     * side-1 faces by overlap,
      * exactly as find_grain_boundary_face_pairs() does (same coarse pair
      * numbering, same facet_id; collect() checks this against that function
      * on the pairs it can see), and returns the side-1 DoFs, which the caller
