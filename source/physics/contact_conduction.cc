@@ -11,9 +11,10 @@ namespace GrainShear
                                   const unsigned int       n_components)
     {
       std::vector<types::global_dof_index> extra;
-      const unsigned int n_members = contact.member_begin(contact.n_nodes());
-      for (unsigned int j = 0; j < n_members; ++j)
-        extra.push_back(scalar_dof(contact.member_dof(j), n_components));
+      for (unsigned int k = 0; k < contact.n_nodes(); ++k)
+        if (contact.holds_node(k))
+          for (unsigned int j = contact.member_begin(k); j < contact.member_begin(k + 1); ++j)
+            extra.push_back(scalar_dof(contact.member_dof(j), n_components));
       std::sort(extra.begin(), extra.end());
       extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
       return extra;
@@ -28,6 +29,7 @@ namespace GrainShear
     {
       conductance = h;
       lambda      = 0.;
+      banded      = contact.banded();
       if (!active()) // no ghosts were asked for
         return;
       const unsigned int n_nodes   = contact.n_nodes();
@@ -48,8 +50,20 @@ namespace GrainShear
         longest = std::max(longest, l);
       for (unsigned int k = 0; k <= n_nodes; ++k)
         node_begin[k] = contact.member_begin(k);
+      node_counted.assign(n_nodes, 0);
       for (unsigned int k = 0; k < n_nodes; ++k)
         {
+          node_counted[k] = contact.counts_node(k);
+          if (!contact.holds_node(k)) // outside this rank's band: no links
+            {
+              for (unsigned int j = node_begin[k]; j < node_begin[k + 1]; ++j)
+                {
+                  member_local[j] = numbers::invalid_unsigned_int;
+                  member_owned[j] = 0;
+                  member_share[j] = 0.;
+                }
+              continue;
+            }
           double node_capacity = 0.;
           for (unsigned int j = node_begin[k]; j < node_begin[k + 1]; ++j)
             {
@@ -68,6 +82,9 @@ namespace GrainShear
           lambda = std::max(lambda,
                             2. * h * (tributary[k] + longest) / node_capacity);
         }
+      // (The band's nodes differ between the ranks; the bound must not.)
+      if (banded)
+        lambda = Utilities::MPI::max(lambda, capacity.get_mpi_communicator());
     }
 
     double
@@ -86,7 +103,7 @@ namespace GrainShear
                                    VectorType        &power) const
     {
       for (unsigned int j = node_begin[k]; j < node_begin[k + 1]; ++j)
-        if (member_owned[j])
+        if (banded || member_owned[j]) // band: ghost entries too (compress)
           power.local_element(member_local[j]) += member_share[j] * q;
     }
 
@@ -111,7 +128,9 @@ namespace GrainShear
           is_slave[link.slave] = 1;
           slave_T[link.slave]  = node_temperature(link.slave, T);
         }
-      // The slaves' halves.
+      // The slaves' halves (ghost band: only the links whose slave this
+      // rank counts; Σ N over every link of this rank's result, for the
+      // master-only halves this rank counts).
       for (const ContactResult::Link &link : result.links)
         {
           const double T_s = slave_T[link.slave];
@@ -122,6 +141,8 @@ namespace GrainShear
                 sum_w[k] += w;
                 sum_wT[k] += w * T_s;
               }
+          if (banded && !node_counted[link.slave])
+            continue;
           const double T_master = link.w_a * node_temperature(link.a, T) +
                                   link.w_b * node_temperature(link.b, T);
           const double q = 0.5 * conductance * tributary[link.slave] * (T_master - T_s);
@@ -135,7 +156,7 @@ namespace GrainShear
       // their slaves, given back to those slaves with the same weights.
       for (const ContactResult::Link &link : result.links)
         for (const unsigned int k : {link.a, link.b})
-          if (!is_slave[k] && sum_w[k] > 0.)
+          if (!is_slave[k] && sum_w[k] > 0. && (!banded || node_counted[k]))
             {
               const double q = 0.5 * conductance * tributary[k] *
                                (sum_wT[k] / sum_w[k] - node_temperature(k, T));

@@ -730,7 +730,14 @@ namespace GrainShear
           interface_power.compress(VectorOperation::add);
         }
       if (contact_heat.active())
-        contact_heat.add_power(contact.result(), temperature, interface_power);
+        {
+          // With the contact's ghost band each link's heat is added once,
+          // by one rank, to both sides' entries: the ghost ones go to their
+          // owners (the ghost entries are zero here).
+          contact_heat.add_power(contact.result(), temperature, interface_power);
+          if (contact_heat.needs_compress())
+            interface_power.compress(VectorOperation::add);
+        }
       heat.advance(dt, heat_power, interface_power, temperature);
       grain_boundary_heat.equalize(temperature);
     }

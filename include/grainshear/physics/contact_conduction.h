@@ -33,9 +33,20 @@ namespace GrainShear
      * temperature of its members and shares its power among them by
      * capacity, so its members' temperatures change alike.
      *
-     * MPI: as the contact kernel, redundant. Every rank has every surface
-     * temperature DoF as a ghost, evaluates every link from the same kernel
-     * result and adds to its owned entries only: no communication.
+     * MPI, as the contact (ContactInterfaces, doc/contact_kernel.md, "Ghost
+     * band"). Redundancy route: every rank has every surface temperature DoF
+     * as a ghost, evaluates every link from the same kernel result and adds
+     * to its owned entries only: no communication. Ghost band: each rank
+     * has the temperature DoFs of its band as ghosts and its own kernel
+     * result, which near the ends of its pieces need not match a
+     * neighbour's. So each half is evaluated once, by one rank, from that
+     * rank's links alone: a slave's half by the rank that counts the slave
+     * node (ContactInterfaces::counts_node()), a master-only half by the
+     * rank that counts the master node; that rank adds both the heat
+     * leaving one side and the heat entering the other (owned and ghost
+     * entries of the power), and the caller sends the ghost entries to
+     * their owners (compress(VectorOperation::add), needs_compress()). The
+     * heat content is then conserved whatever the ranks' links are.
      *
      * Stable step: the link matrix has the Gershgorin row 2 h l_s at a
      * slave and 2 h Σ_s l_s N_a,s ≤ 2 h (l_a + l_max) at a master node
@@ -46,10 +57,11 @@ namespace GrainShear
     class ContactConduction
     {
     public:
-      /// Phase 1: the temperature DoFs of every contact-surface vertex
-      /// (global), for temperature_dofs.add_ghost_indices(); @p contact
-      /// after ContactInterfaces::collect() on the @p n_components
-      /// displacement table.
+      /// Phase 1: the temperature DoFs of every contact-surface vertex this
+      /// rank holds (all of them, or its ghost band; global), for
+      /// temperature_dofs.add_ghost_indices(); @p contact after
+      /// ContactInterfaces::collect() on the @p n_components displacement
+      /// table.
       static std::vector<types::global_dof_index>
       ghost_dofs(const ContactInterfaces &contact, const unsigned int n_components);
 
@@ -72,6 +84,14 @@ namespace GrainShear
         return conductance > 0.;
       }
 
+      /// Whether add_power() writes ghost entries of the power, to be sent
+      /// to their owners by compress(VectorOperation::add) (ghost band).
+      bool
+      needs_compress() const
+      {
+        return active() && banded;
+      }
+
       /// Bound on the largest eigenvalue the links add to C⁻¹K (1/s).
       double
       eigenvalue_bound() const
@@ -82,8 +102,9 @@ namespace GrainShear
       /**
        * Add the heat power of the links of @p result (the last
        * ContactInterfaces::correct()) for the temperature @p T (current
-       * ghost values) to the owned entries of @p power (W/m).
-       * Allocation free.
+       * ghost values) to the owned entries of @p power (W/m); with the ghost
+       * band also to its ghost entries (zero on entry), for the caller's
+       * compress(VectorOperation::add). Allocation free.
        */
       void
       add_power(const ContactResult &result,
@@ -93,6 +114,10 @@ namespace GrainShear
     private:
       double conductance = 0.; ///< h (W/m²/K)
       double lambda      = 0.;
+      /// The contact's ghost band is in use; per kernel node, whether this
+      /// rank counts it (ContactInterfaces::counts_node()).
+      bool                       banded = false;
+      std::vector<unsigned char> node_counted;
       /// Per kernel node: members [node_begin[k], node_begin[k+1]),
       /// tributary length (m).
       std::vector<unsigned int> node_begin;

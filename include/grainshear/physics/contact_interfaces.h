@@ -131,6 +131,24 @@ namespace GrainShear
       unsigned int
       n_local_nodes() const;
 
+      /// Whether this rank holds kernel node @p k (its members have local
+      /// indices): every node without the band, the band's nodes with it.
+      bool
+      holds_node(const unsigned int k) const
+      {
+        return !band_mode || node_in_band[k];
+      }
+
+      /// Ghost band: whether this rank is the one that counts kernel node
+      /// @p k in sums over the surfaces (it owns the node's first member);
+      /// exactly one rank does. Without the band every rank counts every
+      /// node (each evaluates everything redundantly).
+      bool
+      counts_node(const unsigned int k) const
+      {
+        return !band_mode || node_counted[k];
+      }
+
       /**
        * Phase 2, after dofs.add_ghost_indices() and after the lumped
        * @p mass is assembled with its ghosts updated: local indices, node
