@@ -25,8 +25,10 @@ ranks=("${@:-1 2 4 8}")
 end_time="${END_TIME:-0.02}"
 # MESH=structured: the same stack with a structured specimen (no grain
 # boundaries), whose partition gives each rank an x-compact part of the
-# surfaces; the polycrystal's trees are its grains, in grain order, so a
-# rank's part of a surface is scattered over the width.
+# surfaces; the polycrystal's grains are separate components of the coarse
+# mesh, which p4est's tree order (deal.II's reorder_hierarchical) takes class
+# by class, so some ranks' parts of a surface are spread over the width
+# (doc/benchmarks.md, "Communication volume").
 mesh="${MESH:-polycrystal}"
 rough() {
   printf '  subsection %s\n   set Model = generated\n   set Mean peak spacing = 10\n   set Seed = %s\n  end\n' "$1" "$2"

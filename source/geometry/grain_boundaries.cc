@@ -90,8 +90,22 @@ namespace GrainShear
       std::vector<CoarsePair>
       match_coarse_faces(const Triangulation<2>          &tria,
                          const std::vector<unsigned int> &grain_of_coarse_cell,
-                         unsigned int                    &n_welded)
+                         unsigned int                    &n_welded,
+                         const std::vector<unsigned int> &numbering)
       {
+        AssertThrow(numbering.empty() || numbering.size() == tria.n_cells(0),
+                    ExcMessage("Grain-boundary pair numbering: " +
+                               std::to_string(numbering.size()) +
+                               " entries for " +
+                               std::to_string(tria.n_cells(0)) +
+                               " coarse cells."));
+        // The pairs are numbered (and side 0 chosen) in the order of the
+        // cells' numbering, not of their index, so that the facet ids (and
+        // the strengths drawn from them) do not depend on how the cells are
+        // ordered in the triangulation.
+        const auto key = [&](const unsigned int cell) {
+          return numbering.empty() ? cell : numbering[cell];
+        };
         n_welded = 0;
         std::vector<CoarseFace> gb, left, right;
         double                  shortest = std::numeric_limits<double>::max();
@@ -125,16 +139,24 @@ namespace GrainShear
                 shortest = std::min(shortest, cf.v0.distance(cf.v1));
               }
         const double tol = 1e-6 * shortest;
+        if (!numbering.empty())
+          for (auto *list : {&gb, &left})
+            std::sort(list->begin(),
+                      list->end(),
+                      [&](const CoarseFace &a, const CoarseFace &b) {
+                        return key(a.cell) < key(b.cell) ||
+                               (a.cell == b.cell && a.face < b.face);
+                      });
 
         std::vector<CoarsePair> coarse_pairs;
         const auto              add_pair = [&](const CoarseFace   &a,
                                   const CoarseFace   &b,
                                   const Tensor<1, 2> &shift_a_to_b,
                                   const bool          periodic) {
-          // side 0: the face of the lower coarse cell index, so the choice
-          // does not depend on the search order
-          const bool a_first =
-            a.cell < b.cell || (a.cell == b.cell && a.face < b.face);
+          // side 0: the face of the cell first in the numbering, so the
+          // choice does not depend on the search order
+          const bool a_first = key(a.cell) < key(b.cell) ||
+                               (a.cell == b.cell && a.face < b.face);
           const CoarseFace  &s0 = a_first ? a : b, &s1 = a_first ? b : a;
           const Tensor<1, 2> shift = a_first ? shift_a_to_b : -shift_a_to_b;
           const bool same_ends = (s0.v0.distance(s1.v0 - shift) <= tol &&
@@ -226,15 +248,17 @@ namespace GrainShear
     match_coarse_grain_boundary_faces(
       const Triangulation<2>          &tria,
       const std::vector<unsigned int> &grain_of_coarse_cell,
-      unsigned int                    &n_welded)
+      unsigned int                    &n_welded,
+      const std::vector<unsigned int> &numbering)
     {
-      return match_coarse_faces(tria, grain_of_coarse_cell, n_welded);
+      return match_coarse_faces(tria, grain_of_coarse_cell, n_welded, numbering);
     }
 
     GrainBoundaryTable
     find_grain_boundary_face_pairs(
       const Triangulation<2>          &tria,
-      const std::vector<unsigned int> &grain_of_coarse_cell)
+      const std::vector<unsigned int> &grain_of_coarse_cell,
+      const std::vector<unsigned int> &numbering)
     {
       AssertThrow(grain_of_coarse_cell.size() == tria.n_cells(0),
                   ExcMessage("find_grain_boundary_face_pairs: " +
@@ -248,7 +272,8 @@ namespace GrainShear
       const std::vector<CoarsePair> coarse_pairs =
         match_coarse_faces(tria,
                            grain_of_coarse_cell,
-                           table.n_welded_periodic_faces);
+                           table.n_welded_periodic_faces,
+                           numbering);
       table.n_coarse_pairs = coarse_pairs.size();
 
       // 2. Active faces, traced back to their coarse face.
@@ -378,7 +403,7 @@ namespace GrainShear
       std::vector<GridTools::PeriodicFacePair<Triangulation<2>::cell_iterator>>
         pairs;
       for (const CoarsePair &cp :
-           match_coarse_faces(tria, grain_of_coarse_cell, n_welded))
+           match_coarse_faces(tria, grain_of_coarse_cell, n_welded, {}))
         {
           if (cp.periodic)
             continue; // already among the pairs of collect_periodic_faces

@@ -35,12 +35,14 @@ namespace GrainShear
       /// numbers them (collect() checks the facet ids against it).
       std::vector<CoarsePair>
       match_coarse_faces(const Triangulation<2>          &tria,
-                         const std::vector<unsigned int> &grain_of_coarse_cell)
+                         const std::vector<unsigned int> &grain_of_coarse_cell,
+                         const std::vector<unsigned int> &numbering)
       {
         unsigned int n_welded = 0;
         return Geometry::match_coarse_grain_boundary_faces(tria,
                                                            grain_of_coarse_cell,
-                                                           n_welded);
+                                                           n_welded,
+                                                           numbering);
       }
 
       /// Parameter of x along the segment v0 -> v1.
@@ -64,7 +66,8 @@ namespace GrainShear
 
     std::vector<types::global_dof_index>
     CohesiveForce::collect(const DofTables                 &dofs,
-                           const std::vector<unsigned int> &grain_of_coarse_cell)
+                           const std::vector<unsigned int> &grain_of_coarse_cell,
+                           const std::vector<unsigned int> &numbering)
     {
       AssertThrow(dofs.n_components == 2,
                   ExcMessage("CohesiveForce needs the displacement DofTables "
@@ -77,7 +80,7 @@ namespace GrainShear
                              "coarse cell expected."));
 
       const std::vector<CoarsePair> coarse =
-        match_coarse_faces(tria, grain_of_coarse_cell);
+        match_coarse_faces(tria, grain_of_coarse_cell, numbering);
       std::vector<int> slot(4 * tria.n_cells(0), -1);
       for (unsigned int p = 0; p < coarse.size(); ++p)
         for (unsigned int s = 0; s < 2; ++s)
@@ -263,7 +266,9 @@ namespace GrainShear
       // 4. Same facets as the geometry module wherever it sees both sides.
       {
         const Geometry::GrainBoundaryTable table =
-          Geometry::find_grain_boundary_face_pairs(tria, grain_of_coarse_cell);
+          Geometry::find_grain_boundary_face_pairs(tria,
+                                                   grain_of_coarse_cell,
+                                                   numbering);
         for (const auto &pair : table.pairs)
           if (pair.cell[0]->is_locally_owned())
             {

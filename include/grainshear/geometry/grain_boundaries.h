@@ -78,7 +78,9 @@ namespace GrainShear
     };
 
     /// Two coarse faces on one grain boundary; side 0 is the face of the
-    /// lower coarse cell index; side 1 lies at side 0 + shift.
+    /// coarse cell first in the numbering (by default the lower coarse cell
+    /// index; match_coarse_grain_boundary_faces()); side 1 lies at side 0 +
+    /// shift.
     struct CoarseGrainBoundaryPair
     {
       std::array<CoarseFace, 2> side;
@@ -91,13 +93,18 @@ namespace GrainShear
      * id starts from: the coarse faces with grain_boundary_id matched by
      * their centres, and those on x = 0 with those on x = L of a different
      * grain (@p n_welded counts the same-grain ones). The coarse mesh is on
-     * every rank, so the result is the same everywhere.
+     * every rank, so the result is the same everywhere. The pairs are
+     * numbered, and side 0 is chosen, in the order of @p numbering (per
+     * coarse cell; empty: the coarse cell index): StackMesh::
+     * coarse_cell_numbering keeps the facet ids of a stack independent of
+     * the order its coarse cells are given to p4est in.
      */
     std::vector<CoarseGrainBoundaryPair>
     match_coarse_grain_boundary_faces(
       const dealii::Triangulation<2>  &tria,
       const std::vector<unsigned int> &grain_of_coarse_cell,
-      unsigned int                    &n_welded);
+      unsigned int                    &n_welded,
+      const std::vector<unsigned int> &numbering = {});
 
     /// Unit normal of a coarse pair's faces, from side 0 to side 1 (outward
     /// from side 0's cell), in the reference configuration.
@@ -156,7 +163,8 @@ namespace GrainShear
     GrainBoundaryTable
     find_grain_boundary_face_pairs(
       const dealii::Triangulation<2>  &tria,
-      const std::vector<unsigned int> &grain_of_coarse_cell);
+      const std::vector<unsigned int> &grain_of_coarse_cell,
+      const std::vector<unsigned int> &numbering = {});
 
     /**
      * The coarse grain-boundary face pairs (not those across x = 0/L, which

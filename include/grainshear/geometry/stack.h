@@ -125,6 +125,19 @@ namespace GrainShear
       /// a polycrystal piece, the coarse cell id (p4est tree) for a structured
       /// specimen (each coarse cell one grain), invalid_unsigned_int in steel.
       std::vector<unsigned int> grain_of_coarse_cell;
+      /**
+       * Per coarse cell, its index in the order the pieces were assembled
+       * in (anvil blocks, then the polycrystal's cells in the polycrystal
+       * mesh's order, by grain or by pixel). The polycrystal's cells are handed
+       * to the triangulation in the order of their centres (x, then y), for
+       * a more x-compact partition (p4est's tree order follows the coarse
+       * cells' order among grains alike, make_stack_mesh()); this numbering
+       * numbers the grain-boundary
+       * pairs, and so the facet ids and the strengths drawn from them, as
+       * before that ordering (CohesiveForce::collect()). The identity for a
+       * structured specimen, whose cells are not reordered.
+       */
+      std::vector<unsigned int> coarse_cell_numbering;
       /// Per grain id of a polycrystal: a label that does not depend on the
       /// mesh (the grain's Voronoi seed position), for strengths drawn per
       /// grain boundary (the ids are numbered along the mesh's pieces and

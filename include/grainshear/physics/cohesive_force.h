@@ -41,7 +41,8 @@ namespace GrainShear
      * <h3>Facets and who computes them</h3>
      * A facet is one grain-boundary face pair of Geometry::GrainBoundaryFacePair
      * (the overlap of an active face of side 0 with one of side 1; side 0 is
-     * the side of the lower coarse cell index), with the same
+     * the side of the coarse cell first in the numbering, the coarse cell
+     * index unless collect() is given one), with the same
      * partition-independent facet_id. Each facet is computed by exactly one
      * rank: the owner of its side-0 cell. Why: that rank has side 0 in its
      * cell tables, and the choice needs no communication once the pairs are
@@ -123,10 +124,14 @@ namespace GrainShear
        * grain boundary. Needs isotropic refinement (quads: the boundary face
        * f of a child lies in face f of its parent) and the boundary ids of
        * the polycrystal mesh (grain_boundary_id, BoundaryId::left/right).
+       * @p numbering: the order of the coarse cells that numbers the facets
+       * (Geometry::match_coarse_grain_boundary_faces(); a stack's
+       * StackMesh::coarse_cell_numbering), empty for the coarse cell index.
        */
       std::vector<types::global_dof_index>
       collect(const DofTables                 &dofs,
-              const std::vector<unsigned int> &grain_of_coarse_cell);
+              const std::vector<unsigned int> &grain_of_coarse_cell,
+              const std::vector<unsigned int> &numbering = {});
 
       /**
        * Phase 2: after dofs.add_ghost_indices() (the local numbering it

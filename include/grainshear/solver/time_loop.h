@@ -457,6 +457,9 @@ namespace GrainShear
       double cooling_dissipation = 0.;
       /// Per coarse cell its grain (invalid in steel), from the mesh builder.
       std::vector<unsigned int> grain_of_coarse_cell;
+      /// Per coarse cell the numbering of its grain-boundary pairs
+      /// (StackMesh::coarse_cell_numbering).
+      std::vector<unsigned int> coarse_cell_numbering;
       std::vector<double> density_of_cell; ///< per owned cell (kg/m^3)
       /// The grain boundaries' stiffest spring and the steps with and
       /// without it, as setup_offline_data() found them (for the report).
