@@ -6,6 +6,7 @@
 #include <grainshear/geometry/stack.h>
 #include <grainshear/output/progress.h>
 #include <grainshear/output/run_summary.h>
+#include <grainshear/physics/exchange_volume.h>
 #include <grainshear/physics/lumped_mass.h>
 #include <grainshear/solver/checkpoint.h>
 #include <grainshear/solver/time_loop.h>
@@ -71,6 +72,7 @@ namespace GrainShear
       mesh_report          = mesh.report;
       grain_label          = mesh.grain_label;
       grain_of_coarse_cell = mesh.grain_of_coarse_cell;
+      coarse_cell_numbering = mesh.coarse_cell_numbering;
     }
 
     void
@@ -459,7 +461,27 @@ namespace GrainShear
         pcout << "Contact: " << contact.interfaces().size()
               << " interface(s), "
               << contact.n_nodes() << " surface nodes, friction coefficient "
-              << run_parameters.contact.friction_coefficient << std::endl;
+              << run_parameters.contact.friction_coefficient
+              << (contact.banded() ? "; ghost band of the surfaces per rank" : "")
+              << std::endl;
+      {
+        // Per rank: bytes a step moves through the displacement ghost
+        // exchanges (received + sent, 8 per entry), with the couplings'
+        // extra ghosts and for the cell neighbourhood alone, and the bytes
+        // received in the couplings' setup exchanges.
+        const unsigned int n_ex = exchanges_per_step();
+        const auto all = Utilities::MPI::gather(comm, exchange_volume, 0);
+        pcout << "Ghost exchange: " << n_ex
+              << " exchanges of the displacement vector per step; per rank "
+                 "bytes per step (received + sent) with couplings / cell "
+                 "neighbourhood only / with the grain boundaries' extras only "
+                 "/ setup exchange bytes received:";
+        for (const auto &r : all)
+          pcout << " " << 8 * n_ex * (r[0] + r[1]) << "/"
+                << 8 * n_ex * (r[2] + r[3]) << "/" << 8 * n_ex * (r[5] + r[6])
+                << "/" << r[4];
+        pcout << std::endl;
+      }
       if (run_parameters.residual_stress.enabled)
         {
           pcout << "Residual stress (cooling pre-step, "
@@ -579,9 +601,12 @@ namespace GrainShear
           contact_slot.push_back(1);
         }
       with_contact = !specs.empty();
+      Physics::ExchangeVolume::setup_bytes() = 0;
+      exchange_volume[2] = dofs.partitioner->n_ghost_indices();
+      exchange_volume[3] = dofs.partitioner->n_import_indices();
       std::vector<types::global_dof_index> extra;
       if (with_cohesive)
-        extra = cohesive.collect(dofs, grain_of_coarse);
+        extra = cohesive.collect(dofs, grain_of_coarse, coarse_cell_numbering);
       // Extrinsic grain boundaries: the tie homes read their clusters' DoFs.
       with_ties = with_cohesive && run_parameters.cohesive.activation ==
                                      Materials::CohesiveTriangular::Activation::extrinsic;
@@ -590,10 +615,21 @@ namespace GrainShear
           const auto more = ties.collect(dofs, cohesive);
           extra.insert(extra.end(), more.begin(), more.end());
         }
+      // The grain boundaries' extras first, to count what each coupling adds.
+      dofs.add_ghost_indices(extra);
+      exchange_volume[5] = dofs.partitioner->n_ghost_indices();
+      exchange_volume[6] = dofs.partitioner->n_import_indices();
+      extra.clear();
       if (with_contact)
         {
+          // Ghost band (doc/contact_kernel.md, "Ghost band"): the surfaces
+          // slide against each other by at most the run's displacement,
+          // bounded by twice the impact speed times the end time.
+          const double sliding =
+            2. * run_parameters.loading.flyer_velocity().norm() * 1e-6 *
+            run_parameters.time_stepping.end_time_us;
           const auto more =
-            contact.collect(dofs, specs, 1e-6 * stack.width_um);
+            contact.collect(dofs, specs, 1e-6 * stack.width_um, sliding);
           extra.insert(extra.end(), more.begin(), more.end());
         }
       dofs.add_ghost_indices(extra);
@@ -636,6 +672,27 @@ namespace GrainShear
         crack.collect(cohesive, 1e-6 * stack.width_um, comm, with_ties ? &ties : nullptr);
       cohesive.set_failed_points_free(with_crack);
       ties.set_failed_points_free(with_crack);
+      exchange_volume[0] = dofs.partitioner->n_ghost_indices();
+      exchange_volume[1] = dofs.partitioner->n_import_indices();
+      exchange_volume[4] = Physics::ExchangeVolume::setup_bytes();
+    }
+
+    unsigned int
+    TimeLoop::exchanges_per_step() const
+    {
+      // As advance() does them: the contact correction updates the ghosts
+      // of u and v, the bulk forces those of u and compress f, the velocity
+      // projection updates v; the ties, per stage, update v and compress
+      // their correction.
+      unsigned int n = 2;
+      // With the contact's ghost band, the correction updates u and v
+      // again after it, the projection v.
+      if (with_contact)
+        n += (2 + (run_parameters.contact.velocity_projection ? 1 : 0)) *
+             (contact.banded() ? 2 : 1);
+      if (with_ties)
+        n += 4;
+      return n;
     }
 
     void
@@ -674,7 +731,14 @@ namespace GrainShear
           interface_power.compress(VectorOperation::add);
         }
       if (contact_heat.active())
-        contact_heat.add_power(contact.result(), temperature, interface_power);
+        {
+          // With the contact's ghost band each link's heat is added once,
+          // by one rank, to both sides' entries: the ghost ones go to their
+          // owners (the ghost entries are zero here).
+          contact_heat.add_power(contact.result(), temperature, interface_power);
+          if (contact_heat.needs_compress())
+            interface_power.compress(VectorOperation::add);
+        }
       heat.advance(dt, heat_power, interface_power, temperature);
       grain_boundary_heat.equalize(temperature);
     }
@@ -1520,6 +1584,10 @@ namespace GrainShear
       auto &solver = sections[solver_section];
       solver.put_value("cells", triangulation.n_global_active_cells());
       solver.put_value("displacement dofs", dofs.dof_handler.n_dofs());
+      // The cells are keyed by CellId, whose coarse part is the p4est tree:
+      // a polycrystal's trees follow the position of its cells
+      // (Geometry::StackMesh::coarse_cell_numbering) since this entry.
+      solver.put_value("polycrystal trees by position", 1u);
       solver.put_value("time", current_time);
       solver.put_value("step", step);
       solver.put_value("stable step", stable_step);
@@ -1631,6 +1699,19 @@ namespace GrainShear
           std::to_string(triangulation.n_global_active_cells()) + " and " +
           std::to_string(dofs.dof_handler.n_dofs()) +
           ": resume with the parameters.prm of the run that wrote it.");
+      if (run_parameters.stack.specimen_mesh == "polycrystal")
+        try
+          {
+            solver.get_value<unsigned int>("polycrystal trees by position");
+          }
+        catch (const Physics::CheckpointError &)
+          {
+            throw Physics::CheckpointError(
+              "The checkpoint " + checkpoint + " was written by a version "
+              "that gave the polycrystal's coarse cells to p4est in grain "
+              "order; this one orders them by position, so the cells of the "
+              "checkpoint are not this mesh's: rerun from the start.");
+          }
       current_time             = solver.get_value<double>("time");
       step                     = solver.get_value<unsigned int>("step");
       stable_step              = solver.get_value<StableTimeStep>("stable step");

@@ -41,7 +41,8 @@ namespace GrainShear
      * <h3>Facets and who computes them</h3>
      * A facet is one grain-boundary face pair of Geometry::GrainBoundaryFacePair
      * (the overlap of an active face of side 0 with one of side 1; side 0 is
-     * the side of the lower coarse cell index), with the same
+     * the side of the coarse cell first in the numbering, the coarse cell
+     * index unless collect() is given one), with the same
      * partition-independent facet_id. Each facet is computed by exactly one
      * rank: the owner of its side-0 cell. Why: that rank has side 0 in its
      * cell tables, and the choice needs no communication once the pairs are
@@ -56,12 +57,11 @@ namespace GrainShear
      * [t0, t1] along the side-0 coarse face, the global DoF indices of the
      * face's two nodes x 2 components already resolved to periodic masters
      * with DofTables::master() by the owner, who is the only one that knows
-     * the constraints), and Utilities::MPI::all_gather gives every rank all
-     * records. Why all_gather: the grain boundaries hold O(√N) faces (8
-     * doubles each; about 13 MB at 2e5 faces, at setup only), so the
-     * simplest exchange is cheap; a some_to_some keyed by a home rank of the
-     * coarse pair is the upgrade if that ever matters. Each rank then pairs
-     * the faces of the coarse pairs where it owns side-0 faces by overlap,
+     * the constraints); every rank gathers only which coarse pairs each
+     * rank owns side-0 faces of (one number per pair), and sends its side-1
+     * records to those ranks alone (Utilities::MPI::some_to_some). Each
+     * rank then pairs its side-0 faces of a coarse pair with the pair's
+     * side-1 faces by overlap,
      * exactly as find_grain_boundary_face_pairs() does (same coarse pair
      * numbering, same facet_id; collect() checks this against that function
      * on the pairs it can see), and returns the side-1 DoFs, which the caller
@@ -124,10 +124,14 @@ namespace GrainShear
        * grain boundary. Needs isotropic refinement (quads: the boundary face
        * f of a child lies in face f of its parent) and the boundary ids of
        * the polycrystal mesh (grain_boundary_id, BoundaryId::left/right).
+       * @p numbering: the order of the coarse cells that numbers the facets
+       * (Geometry::match_coarse_grain_boundary_faces(); a stack's
+       * StackMesh::coarse_cell_numbering), empty for the coarse cell index.
        */
       std::vector<types::global_dof_index>
       collect(const DofTables                 &dofs,
-              const std::vector<unsigned int> &grain_of_coarse_cell);
+              const std::vector<unsigned int> &grain_of_coarse_cell,
+              const std::vector<unsigned int> &numbering = {});
 
       /**
        * Phase 2: after dofs.add_ghost_indices() (the local numbering it

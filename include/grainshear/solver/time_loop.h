@@ -404,6 +404,17 @@ namespace GrainShear
       /// the order of contact.interfaces().
       std::vector<unsigned int>               contact_slot;
       Physics::CohesiveForce::Sums            cohesive_sums; ///< local, last
+      /// Communication volume of this rank (setup_couplings(); setup
+      /// report, contrib/benchmark_exchange.sh): ghost and import entries of
+      /// the displacement partitioner with the couplings' extra ghosts
+      /// ([0], [1]) and of the cell neighbourhood alone ([2], [3]); bytes
+      /// received in the couplings' setup exchanges ([4]); ghost and import
+      /// entries with the grain boundaries' extra ghosts alone ([5], [6]).
+      std::array<std::uint64_t, 7>            exchange_volume{};
+      /// Exchanges of the displacement partitioner per step (ghost updates
+      /// and compress() of u, v, f, the tie corrections).
+      unsigned int
+      exchanges_per_step() const;
       unsigned int                            field_outputs = 0;
 
       std::vector<unsigned int>
@@ -446,6 +457,9 @@ namespace GrainShear
       double cooling_dissipation = 0.;
       /// Per coarse cell its grain (invalid in steel), from the mesh builder.
       std::vector<unsigned int> grain_of_coarse_cell;
+      /// Per coarse cell the numbering of its grain-boundary pairs
+      /// (StackMesh::coarse_cell_numbering).
+      std::vector<unsigned int> coarse_cell_numbering;
       std::vector<double> density_of_cell; ///< per owned cell (kg/m^3)
       /// The grain boundaries' stiffest spring and the steps with and
       /// without it, as setup_offline_data() found them (for the report).
