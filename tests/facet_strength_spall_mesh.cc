@@ -17,7 +17,7 @@
 // finer mesh, so a seed's h and h/2 runs crack different boundaries. Checked
 // too: seed by seed, the grain-boundary field's h and h/2 runs agree better
 // than the facet field's (mean |f_h - f_h/2| over the seeds; measured
-// 0.0058 against 0.013), i.e. the same seed is the same specimen on both
+// 0.0058 against 0.012), i.e. the same seed is the same specimen on both
 // meshes.
 // Only checks and 2-digit statistics are printed (the runs are serial).
 #include <cmath>

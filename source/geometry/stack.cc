@@ -248,8 +248,6 @@ namespace GrainShear
         std::vector<CellData<2>>  cells;
         SubCellData               boundary;
         std::vector<unsigned int> grain; ///< per cell
-        /// The polycrystal's cells: [polycrystal_begin, polycrystal_end).
-        unsigned int polycrystal_begin = 0, polycrystal_end = 0;
 
         /// A structured block with node coordinates @p xs, @p ys: row j of
         /// cells gets body[j], cells of the specimen are their own grain
@@ -309,8 +307,6 @@ namespace GrainShear
         add_polycrystal(const PolycrystalMesh &mesh, const bool with_flyer)
         {
           const unsigned int offset = vertices.size();
-          polycrystal_begin         = cells.size();
-          polycrystal_end           = cells.size() + mesh.cells.size();
           vertices.insert(vertices.end(),
                           mesh.vertices.begin(),
                           mesh.vertices.end());
@@ -603,51 +599,21 @@ namespace GrainShear
         cell.manifold_id = chart[cell.material_id] ? cell.material_id :
                                                      numbers::flat_manifold_id;
 
-      // p4est partitions its trees in their order, which deal.II derives
-      // from the coarse cells' order by SparsityTools::reorder_hierarchical()
-      // on their vertex connectivity: compact within a connected body (an
-      // anvil, a structured specimen), but the grains own their vertices, so
-      // each grain is a component of its own, and components of the same
-      // structure (how reorder_hierarchical() groups their cells) come in
-      // the order of their cells, whole classes of them one after another.
-      // In the polycrystal mesh's grain order a rank's grains are scattered
-      // over the whole width. Ordering the polycrystal's cells by their
-      // centres (x, then y) makes each class an x-sweep (the largest one,
-      // about 60 % of the specimen, a single one); the smaller classes still
-      // sweep the whole width each (doc/benchmarks.md, "Communication
-      // volume"). The cells carry their material, manifold and grain ids
-      // along, boundary ids sit on the lines (by vertices), and
-      // coarse_cell_numbering keeps the order the grain-boundary pairs
-      // (facet ids, strengths) are numbered in.
+      // The coarse cells go to the triangulation in the polycrystal mesh's
+      // order (grain by grain). Ordering them by position instead lowered
+      // the ghost exchange of the polycrystal only by 7 % at 8 ranks (p4est's
+      // tree order comes from SparsityTools::reorder_hierarchical() on the
+      // vertex connectivity, and every grain is a component of its own) but
+      // made the bulk kernel 35 % slower on the full-scale case on 2 ranks
+      // (the gather of a batch's cells reached further): doc/benchmarks.md,
+      // "Communication volume". coarse_cell_numbering, each cell's index in
+      // the order the grain-boundary pairs (facet ids, strengths) are
+      // numbered in, is therefore the identity; it is kept so that a
+      // reordering leaves the facets and their strengths as they are.
       result.coarse_cell_numbering.resize(coarse.cells.size());
       std::iota(result.coarse_cell_numbering.begin(),
                 result.coarse_cell_numbering.end(),
                 0u);
-      if (grains)
-        {
-          std::vector<Point<2>> centre(coarse.cells.size());
-          for (unsigned int c = coarse.polycrystal_begin; c < coarse.polycrystal_end; ++c)
-            for (const unsigned int v : coarse.cells[c].vertices)
-              centre[c] += 0.25 * coarse.vertices[v];
-          std::stable_sort(result.coarse_cell_numbering.begin() +
-                             coarse.polycrystal_begin,
-                           result.coarse_cell_numbering.begin() +
-                             coarse.polycrystal_end,
-                           [&](const unsigned int a, const unsigned int b) {
-                             return centre[a][0] < centre[b][0] ||
-                                    (centre[a][0] == centre[b][0] &&
-                                     centre[a][1] < centre[b][1]);
-                           });
-          std::vector<CellData<2>>  cells(coarse.cells.size());
-          std::vector<unsigned int> grain(coarse.cells.size());
-          for (unsigned int c = 0; c < cells.size(); ++c)
-            {
-              cells[c] = coarse.cells[result.coarse_cell_numbering[c]];
-              grain[c] = coarse.grain[result.coarse_cell_numbering[c]];
-            }
-          coarse.cells.swap(cells);
-          coarse.grain.swap(grain);
-        }
       tria.create_triangulation(coarse.vertices, coarse.cells, coarse.boundary);
       for (unsigned int b = 0; b < 3; ++b)
         if (chart[b])

@@ -1584,10 +1584,6 @@ namespace GrainShear
       auto &solver = sections[solver_section];
       solver.put_value("cells", triangulation.n_global_active_cells());
       solver.put_value("displacement dofs", dofs.dof_handler.n_dofs());
-      // The cells are keyed by CellId, whose coarse part is the p4est tree:
-      // a polycrystal's trees follow the position of its cells
-      // (Geometry::StackMesh::coarse_cell_numbering) since this entry.
-      solver.put_value("polycrystal trees by position", 1u);
       solver.put_value("time", current_time);
       solver.put_value("step", step);
       solver.put_value("stable step", stable_step);
@@ -1699,19 +1695,6 @@ namespace GrainShear
           std::to_string(triangulation.n_global_active_cells()) + " and " +
           std::to_string(dofs.dof_handler.n_dofs()) +
           ": resume with the parameters.prm of the run that wrote it.");
-      if (run_parameters.stack.specimen_mesh == "polycrystal")
-        try
-          {
-            solver.get_value<unsigned int>("polycrystal trees by position");
-          }
-        catch (const Physics::CheckpointError &)
-          {
-            throw Physics::CheckpointError(
-              "The checkpoint " + checkpoint + " was written by a version "
-              "that gave the polycrystal's coarse cells to p4est in grain "
-              "order; this one orders them by position, so the cells of the "
-              "checkpoint are not this mesh's: rerun from the start.");
-          }
       current_time             = solver.get_value<double>("time");
       step                     = solver.get_value<unsigned int>("step");
       stable_step              = solver.get_value<StableTimeStep>("stable step");

@@ -128,14 +128,12 @@ namespace GrainShear
       /**
        * Per coarse cell, its index in the order the pieces were assembled
        * in (anvil blocks, then the polycrystal's cells in the polycrystal
-       * mesh's order, by grain or by pixel). The polycrystal's cells are handed
-       * to the triangulation in the order of their centres (x, then y), for
-       * a more x-compact partition (p4est's tree order follows the coarse
-       * cells' order among grains alike, make_stack_mesh()); this numbering
-       * numbers the grain-boundary
-       * pairs, and so the facet ids and the strengths drawn from them, as
-       * before that ordering (CohesiveForce::collect()). The identity for a
-       * structured specimen, whose cells are not reordered.
+       * mesh's order, by grain or by pixel), in which the grain-boundary
+       * pairs, and so the facet ids and the strengths drawn from them, are
+       * numbered (CohesiveForce::collect()). The cells are handed to the
+       * triangulation in that order, so this is the identity; it is kept so
+       * that a reordering of the coarse cells (tried for the partition,
+       * make_stack_mesh()) leaves the facets as they are.
        */
       std::vector<unsigned int> coarse_cell_numbering;
       /// Per grain id of a polycrystal: a label that does not depend on the
