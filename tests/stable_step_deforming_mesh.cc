@@ -11,6 +11,12 @@
 // - with the reference mesh's step throughout (interval 0), the same run is
 //   unstable: an element inverts within the first 10 steps (measured: step
 //   5, the stop's diagnostic names the inverted element);
+// - the same with J2 anvils of the same elastic constants and a yield
+//   stress of 100 GPa (elastic until a cell inverts): the stop comes from
+//   the steel's law, which cannot update the points of an inverted cell
+//   (F-bar takes the square root of det F), at the same step, and names
+//   the inverted target cell (the cell of the batch whose point failed,
+//   its current corners' orientation checked);
 // - the energy balance error of the adapted run is the scheme's truncation
 //   error: it falls at second order with the step (safety 0.45 and 0.225:
 //   ratio 4.3, checked in [3, 5.5]; the ratio 0.9 / 0.45 is 5.8, outside the
@@ -26,7 +32,9 @@ namespace
   using Row = GrainShear::Output::HistoryRow;
 
   std::string
-  soft_stack(const double safety, const unsigned int interval)
+  soft_stack(const double       safety,
+             const unsigned int interval,
+             const bool         j2_anvils = false)
   {
     const std::string soft = "    set Young's modulus = 10\n"
                              "    set Poisson's ratio = 0.3\n"
@@ -35,7 +43,10 @@ namespace
            "    set Specimen height = 10\n    set Anvil layer height = 10\n"
            "    set Element size = 0.5\n    set Maximum element size = 0.5\n"
            "    set Flyer = false\n  end\nend\n"
-           "subsection Materials\n  subsection Steel\n    set Model = elastic\n" +
+           "subsection Materials\n  subsection Steel\n    set Model = " +
+           std::string(j2_anvils ?
+                         "thermo-viscoplastic\n    set Yield stress = 100\n" :
+                        "elastic\n") +
            soft + "  end\n  subsection Ceramic\n    set Model = isotropic\n" +
            soft +
            "  end\nend\n"
@@ -86,24 +97,38 @@ main(int argc, char **argv)
                   << ", below 0.7: " << (smallest / first < 0.7) << std::endl;
 
   // Reference step throughout: unstable.
-  std::string stop;
-  try
-    {
-      GrainShearTests::run_simulation(soft_stack(0.9, 0));
-    }
-  catch (const GrainShear::Solver::SimulationUnstable &e)
-    {
-      stop = e.what();
-    }
-  const auto at = stop.find("(step ");
-  const int  step =
-    at == std::string::npos ? -1 : std::stoi(stop.substr(at + 6));
+  const auto stop_of = [](const bool j2_anvils) {
+    std::string stop;
+    try
+      {
+        GrainShearTests::run_simulation(soft_stack(0.9, 0, j2_anvils));
+      }
+    catch (const GrainShear::Solver::SimulationUnstable &e)
+      {
+        stop = e.what();
+      }
+    std::cout << stop << std::endl;
+    const auto at = stop.find("(step ");
+    return std::make_pair(stop,
+                          at == std::string::npos ?
+                            -1 :
+                            std::stoi(stop.substr(at + 6)));
+  };
+  const auto [stop, step] = stop_of(false);
   dealii::deallog << "reference step: stopped unstable: " << !stop.empty()
                   << ", at step " << step
                   << ", within 10 steps: " << (step > 0 && step <= 10)
                   << ", names an inverted element: "
                   << (stop.find("inverted") != std::string::npos) << std::endl;
-  std::cout << stop << std::endl;
+  const auto [j2_stop, j2_step] = stop_of(true);
+  dealii::deallog << "reference step, J2 anvils: stopped by the steel's law: "
+                  << (j2_stop.find("material law could not update") !=
+                      std::string::npos)
+                  << ", at step " << j2_step << ", names an inverted target "
+                  << "cell: "
+                  << (j2_stop.find("target cell") != std::string::npos &&
+                      j2_stop.find("cell is inverted") != std::string::npos)
+                  << std::endl;
 
   // Energy: second-order convergence of the balance error of adapted runs.
   const double e09 = worst_error(rows);

@@ -35,11 +35,14 @@ namespace GrainShear
           point_out.plastic_strain        = ArrayView<double>(ep, n_q);
           point_out.plastic_strain_rate   = ArrayView<double>(ep_rate, n_q);
           point_out.temperature_derivative = ArrayView<double>(dWdT, n_q);
-          n_failed += law.update(
+          const unsigned int lane_failed = law.update(
             point_in,
             ArrayView<const double>(in.old_state[l], nv == 0 ? 0 : n_q * nv),
             ArrayView<double>(in.new_state[l], nv == 0 ? 0 : n_q * nv),
             point_out);
+          if (lane_failed > 0 && n_failed == 0)
+            out.first_failed_lane = l;
+          n_failed += lane_failed;
           for (unsigned int q = 0; q < n_q; ++q)
             {
               for (unsigned int c = 0; c < 4; ++c)

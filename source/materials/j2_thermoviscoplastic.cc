@@ -182,8 +182,9 @@ namespace GrainShear
                   point_in.temperature = T[l];
                   State old, now;
                   std::memcpy(&old, in.old_state[l] + q * nv, sizeof(State));
-                  if (!law.update_point(point_in, old, now, point_out))
-                    ++n_failed;
+                  if (!law.update_point(point_in, old, now, point_out) &&
+                      n_failed++ == 0)
+                    out.first_failed_lane = l;
                   std::memcpy(in.new_state[l] + q * nv, &now, sizeof(State));
                   for (unsigned int c = 0; c < 4; ++c)
                     out.first_piola[q][c][l] =

@@ -699,9 +699,10 @@ namespace GrainShear
                       }
                   }
 
+              out.first_failed_lane       = lo;
               const unsigned int n_failed = in.law[lo]->update_lanes(in, out);
               if (n_failed > 0 && sums.n_failed == 0)
-                sums.failed_cell = cell_of_kernel[k0 + lo];
+                sums.failed_cell = cell_of_kernel[k0 + out.first_failed_lane];
               sums.n_failed += n_failed;
 
               lane_element_forces(in, out, g, g0, jw, run.f_bar, F0, alpha,

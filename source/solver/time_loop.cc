@@ -817,16 +817,20 @@ namespace GrainShear
             comm,
             sums.n_failed > 0 ? cell_description(sums.failed_cell) :
                                 std::string());
+          const auto causes = Utilities::MPI::all_gather(
+            comm,
+            sums.n_failed > 0 ? law_failure_cause(sums.failed_cell) :
+                                std::string());
           std::string where;
-          for (const auto &r : reports)
-            if (!r.empty())
+          for (unsigned int r = 0; r < reports.size(); ++r)
+            if (!reports[r].empty())
               {
-                where = ", one in the " + r;
+                where = ", one in the " + reports[r] + " (" + causes[r] + ")";
                 break;
               }
           write_fields();
           throw SimulationUnstable(
-            "A material law failed to converge at " + std::to_string(n_failed) +
+            "A material law could not update " + std::to_string(n_failed) +
             " points at t = " + std::to_string(1e6 * (current_time + dt)) +
             " us (step " + std::to_string(step + 1) + ")" + where +
             ". Fields and histories up to the step before are in " +
@@ -1238,6 +1242,26 @@ namespace GrainShear
       return std::string(Geometry::body_name(c->material_id())) +
              " cell at (" + std::to_string(1e6 * c->center()[0]) + ", " +
              std::to_string(1e6 * c->center()[1]) + ") um (reference)";
+    }
+
+    std::string
+    TimeLoop::law_failure_cause(const unsigned int cell) const
+    {
+      const std::array<Point<2>, 4> x = current_vertices(cell);
+      for (const Point<2> &p : x)
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
+          return "its nodes' displacements are not finite: the step before "
+                 "was unstable";
+      // The Jacobian of the bilinear map at each corner (deal.II's vertex
+      // order 0 1 / 2 3): the cross product of the two edges leaving it.
+      constexpr unsigned int next[4] = {1, 3, 0, 2}, previous[4] = {2, 0, 3, 1};
+      for (unsigned int a = 0; a < 4; ++a)
+        {
+          const Tensor<1, 2> e1 = x[next[a]] - x[a], e2 = x[previous[a]] - x[a];
+          if (e1[0] * e2[1] - e1[1] * e2[0] <= 0.)
+            return "the cell is inverted in the current configuration";
+        }
+      return "the local solve did not converge";
     }
 
     std::string

@@ -101,6 +101,10 @@ namespace GrainShear
       alignas(64) double plastic_strain_rate[n_q][width];
       /// ∂W/∂T at fixed F (J/m^3/K), as BulkOutput::temperature_derivative.
       alignas(64) double temperature_derivative[n_q][width];
+      /// The first lane with a point the law could not update (set by
+      /// update_lanes() when it returns a nonzero count), for the stop
+      /// diagnostic to name the right cell.
+      unsigned int first_failed_lane = 0;
     };
 
     /**

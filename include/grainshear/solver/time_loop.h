@@ -358,6 +358,11 @@ namespace GrainShear
       /// (index into dofs.active_cells), for the stop diagnostics.
       std::string
       cell_description(const unsigned int cell) const;
+      /// Why a material law could not update a point of @p cell: its nodes'
+      /// displacements are not finite, the cell is inverted in the current
+      /// configuration, or (neither) the local solve did not converge.
+      std::string
+      law_failure_cause(const unsigned int cell) const;
       /// The smallest element transit time h / c_max over all ranks, with
       /// its cell; in the current configuration X + u if @p displacement.
       StableTimeStep
