@@ -3,21 +3,24 @@
 // ("coarse"), and the anvils refined everywhere to Maximum levels at t = 0
 // ("uniform", the reference). For each: mean and largest cell count,
 // steps, wall time, the L1 distance of the free-surface velocity histories
-// to the uniform run (relative to its L1 norm), the energy balance and the
+// to the uniform run (relative to its L1 norm), of the samples and at a
+// time resolution (Output::at_time_resolution), the energy balance and the
 // remeshing energy; for the adaptive run also the wall time of one
 // adaptation against one step, and the load imbalance (largest over mean
 // rank load, a steel cell that flows weighing Plastic cell weight) just
 // before each adaptation and just after it (repartitioned).
 //
 // Usage: benchmark_adaptivity FILE.prm [end time (us)] [histories.csv]
+//                             [resolution (ns), default 10]
 // With a third argument the rear free-surface velocities of the three runs
-// are also written to that file, one row per history time.
+// are also written to that file, one row per history time ("-": none).
 // FILE.prm's Solver/Mesh refinement sets the adaptive run (Adaptive is
 // switched on and off here); its Output is replaced by a quiet one.
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
 #include <grainshear/geometry/stack.h>
+#include <grainshear/output/history_comparison.h>
 #include <grainshear/parameters/run_parameters.h>
 #include <grainshear/solver/time_loop.h>
 
@@ -151,20 +154,27 @@ namespace
     return r;
   }
 
+  /// The L1 distance of a rear velocity history from the reference's, at
+  /// time resolution @p resolution (s; 0: the samples).
   double
-  relative_l1(const Rows &a, const Rows &reference, const bool transverse)
+  relative_l1(const Rows  &a,
+              const Rows  &reference,
+              const bool   transverse,
+              const double resolution)
   {
-    double            num = 0, den = 0;
-    const std::size_t n = std::min(a.size(), reference.size());
+    const std::size_t   n = std::min(a.size(), reference.size());
+    std::vector<double> t(n), va(n), vr(n);
     for (std::size_t i = 0; i < n; ++i)
       {
-        const auto value = [&](const Output::HistoryRow &r) {
-          return transverse ? r.transverse_velocity_rear : r.normal_velocity_rear;
-        };
-        num += std::abs(value(a[i]) - value(reference[i]));
-        den += std::abs(value(reference[i]));
+        t[i]  = reference[i].time;
+        va[i] = transverse ? a[i].transverse_velocity_rear :
+                             a[i].normal_velocity_rear;
+        vr[i] = transverse ? reference[i].transverse_velocity_rear :
+                             reference[i].normal_velocity_rear;
       }
-    return den > 0 ? num / den : 0.;
+    return Output::relative_l1_distance(
+      Output::at_time_resolution(t, va, resolution),
+      Output::at_time_resolution(t, vr, resolution));
   }
 } // namespace
 
@@ -189,6 +199,7 @@ main(int argc, char **argv)
   double end_time_us = 0.05;
   if (argc > 2)
     end_time_us = std::stod(argv[2]);
+  const double resolution_ns = (argc > 4) ? std::stod(argv[4]) : 10.;
 
   const Result uniform  = run(text.str(), Variant::uniform, end_time_us);
   const Result adaptive = run(text.str(), Variant::adaptive, end_time_us);
@@ -200,8 +211,12 @@ main(int argc, char **argv)
             << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
             << " rank(s)\n"
             << std::setprecision(4);
+  std::cout << "L1 distance to the uniform run of the samples and at a time "
+               "resolution of "
+            << resolution_ns << " ns (normal, transverse)\n";
   std::cout << "variant   cells(mean) cells(max)  steps  wall(s)  ms/step  "
-               "L1 normal  L1 transverse  balance/E0  remeshing/E0\n";
+               "L1 normal  L1 transverse  L1 n (res.)  L1 t (res.)  "
+               "balance/E0  remeshing/E0\n";
   for (const auto &[name, r] : {std::pair<const char *, const Result &>{"uniform", uniform},
                                 {"adaptive", adaptive},
                                 {"coarse", coarse}})
@@ -219,8 +234,12 @@ main(int argc, char **argv)
                 << std::setw(11) << sum / r.rows.size() << std::setw(11) << max
                 << std::setw(7) << r.steps << std::setw(9) << r.wall
                 << std::setw(9) << 1e3 * r.step_wall << std::setw(11)
-                << relative_l1(r.rows, uniform.rows, false) << std::setw(15)
-                << relative_l1(r.rows, uniform.rows, true) << std::setw(12)
+                << relative_l1(r.rows, uniform.rows, false, 0.) << std::setw(15)
+                << relative_l1(r.rows, uniform.rows, true, 0.) << std::setw(13)
+                << relative_l1(r.rows, uniform.rows, false, 1e-9 * resolution_ns)
+                << std::setw(13)
+                << relative_l1(r.rows, uniform.rows, true, 1e-9 * resolution_ns)
+                << std::setw(12)
                 << worst / E0 << std::setw(14)
                 << r.rows.back().remeshing_energy / E0 << "\n";
     }
@@ -230,7 +249,7 @@ main(int argc, char **argv)
             << " steps; load imbalance (max/mean) before an adaptation "
             << adaptive.imbalance_before << ", after " << adaptive.imbalance_after
             << "\n";
-  if (argc > 3)
+  if (argc > 3 && std::string(argv[3]) != "-")
     {
       std::ofstream csv(argv[3]);
       csv << "time_us";
