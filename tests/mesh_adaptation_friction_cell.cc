@@ -13,9 +13,9 @@
 // about 20 ns whose phase changes with the mesh even between uniformly fine
 // anvils (0.5 um against 0.25 um, transverse velocity: L1 0.28 of the
 // samples, 0.10 at 10 ns, 0.071 at 20 ns, 0.059 at 30 ns, falling slowly
-// beyond 20 ns; doc/adaptivity.md "The 1 % target"), so the samples' L1 distance
-// does not converge with h and cannot measure the adaptive mesh; at 20 ns
-// the paper's signal (its level and decay over hundreds of ns) is kept.
+// beyond 20 ns; doc/adaptivity.md "The 1 % target"), so the samples' L1
+// distance does not converge with h and cannot measure the adaptive mesh; at 20
+// ns the paper's signal (its level and decay over hundreds of ns) is kept.
 //
 // Checks:
 // - at_time_resolution against closed forms: a linear signal keeps its
@@ -49,18 +49,19 @@ namespace
   using Rows = std::vector<Output::HistoryRow>;
 
   constexpr double resolution = 20e-9; // s
-  constexpr double layer_um   = 5.;     // Surface layer of the adaptive run
-  constexpr double interface  = 20e-6;  // the target's top (m)
+  constexpr double layer_um   = 5.;    // Surface layer of the adaptive run
+  constexpr double interface  = 20e-6; // the target's top (m)
 
   std::string
   case_text()
   {
-    std::ifstream file(std::string(GRAINSHEAR_SOURCE_DIR) +
+    std::ifstream      file(std::string(GRAINSHEAR_SOURCE_DIR) +
                        "/tests/data/friction_cell_small.prm");
     std::ostringstream text;
     text << file.rdbuf();
     AssertThrow(!text.str().empty(),
-                dealii::ExcMessage("cannot read tests/data/friction_cell_small.prm"));
+                dealii::ExcMessage(
+                  "cannot read tests/data/friction_cell_small.prm"));
     return text.str();
   }
 
@@ -87,8 +88,8 @@ namespace
   {
     std::ifstream file(std::string(GRAINSHEAR_SOURCE_DIR) +
                        "/tests/data/friction_cell_small_uniform.csv");
-    Reference   r;
-    std::string line;
+    Reference     r;
+    std::string   line;
     while (std::getline(file, line))
       {
         if (line.empty() || line[0] == '#' || line[0] == 't')
@@ -102,8 +103,9 @@ namespace
         r.transverse.push_back(v);
       }
     AssertThrow(r.time.size() > 100,
-                dealii::ExcMessage("tests/data/friction_cell_small_uniform.csv: "
-                                   "too few rows"));
+                dealii::ExcMessage(
+                  "tests/data/friction_cell_small_uniform.csv: "
+                  "too few rows"));
     return r;
   }
 
@@ -130,15 +132,6 @@ namespace
       Output::at_time_resolution(t, b, resolution));
   }
 
-  double
-  mean_cells(const Rows &rows)
-  {
-    double sum = 0;
-    for (const auto &r : rows)
-      sum += r.n_cells[0] + r.n_cells[1] + r.n_cells[2];
-    return sum / rows.size();
-  }
-
   void
   check_time_resolution()
   {
@@ -150,9 +143,9 @@ namespace
         linear.push_back(3. + 2e9 * s);
         sine.push_back(std::sin(2. * M_PI * s / resolution));
       }
-    const auto   lin = Output::at_time_resolution(t, linear, resolution);
-    const auto   sin = Output::at_time_resolution(t, sine, resolution);
-    double       e_lin = 0, e_sin = 0;
+    const auto lin   = Output::at_time_resolution(t, linear, resolution);
+    const auto sin   = Output::at_time_resolution(t, sine, resolution);
+    double     e_lin = 0, e_sin = 0;
     for (std::size_t i = 0; i < t.size(); ++i)
       if (t[i] > 0.5 * resolution && t[i] < t.back() - 0.5 * resolution)
         {
@@ -185,13 +178,15 @@ main(int argc, char **argv)
   const Rows coarse   = GrainShearTests::run_simulation(parameters(false));
 
   // The uniform run: the coarse mesh with each anvil cell 16 cells.
-  const auto  &c0            = coarse.front().n_cells;
-  const double uniform_cells = c0[1] + 16. * (c0[0] + c0[2]);
+  const auto  &c0             = coarse.front().n_cells;
+  const double uniform_cells  = c0[1] + 16. * (c0[0] + c0[2]);
+  const double cells_adaptive = GrainShearTests::mean_cells(adaptive);
   dealii::deallog << "cells: uniform " << uniform_cells << ", adaptive (mean) "
-                  << mean_cells(adaptive) << ", coarse " << mean_cells(coarse)
-                  << "; adaptive / uniform " << mean_cells(adaptive) / uniform_cells
+                  << cells_adaptive << ", coarse "
+                  << GrainShearTests::mean_cells(coarse)
+                  << "; adaptive / uniform " << cells_adaptive / uniform_cells
                   << ", at most 0.4: "
-                  << (mean_cells(adaptive) / uniform_cells <= 0.4) << std::endl;
+                  << (cells_adaptive / uniform_cells <= 0.4) << std::endl;
 
   const double an = distance(adaptive, reference, false),
                at = distance(adaptive, reference, true),
@@ -210,14 +205,13 @@ main(int argc, char **argv)
 
   // Where the refinement is at the end (target cells by level, inside the
   // surface layer and below it; the plastic power by level).
-  double       count[2][3] = {}, power[3] = {};
-  const auto  &cells       = loop.dof_tables().active_cells;
+  double      count[2][3] = {}, power[3] = {};
+  const auto &cells = loop.dof_tables().active_cells;
   for (unsigned int c = 0; c < cells.size(); ++c)
     if (cells[c]->material_id() == Geometry::Body::target)
       {
-        const unsigned int level  = cells[c]->level();
-        const bool         inside = interface - cells[c]->center()[1] <
-                              1e-6 * layer_um;
+        const unsigned int level = cells[c]->level();
+        const bool inside = interface - cells[c]->center()[1] < 1e-6 * layer_um;
         count[inside ? 0 : 1][level] += 1;
         power[level] +=
           loop.bulk_force().cell_plastic_work_rate(c) * cells[c]->measure();

@@ -68,7 +68,7 @@ namespace
   relative_l1(const Rows &a, const Rows &reference)
   {
     // Same output times (History interval) in all runs.
-    double num = 0, den = 0;
+    double            num = 0, den = 0;
     const std::size_t n = std::min(a.size(), reference.size());
     for (std::size_t i = 0; i < n; ++i)
       {
@@ -77,15 +77,6 @@ namespace
         den += std::abs(reference[i].normal_velocity_rear);
       }
     return num / den;
-  }
-
-  double
-  mean_cells(const Rows &rows)
-  {
-    double sum = 0;
-    for (const auto &r : rows)
-      sum += r.n_cells[0] + r.n_cells[1] + r.n_cells[2];
-    return sum / rows.size();
   }
 
   double
@@ -105,9 +96,11 @@ main(int argc, char **argv)
   GrainShearTests::initlog(4);
 
   double     dt_uniform, dt_adaptive, dt_coarse;
-  const Rows uniform  = run(parameters("output_uniform", false), true, dt_uniform);
-  const Rows adaptive = run(parameters("output_adaptive", true), false, dt_adaptive);
-  const Rows coarse   = run(parameters("output_coarse", false), false, dt_coarse);
+  const Rows uniform =
+    run(parameters("output_uniform", false), true, dt_uniform);
+  const Rows adaptive =
+    run(parameters("output_adaptive", true), false, dt_adaptive);
+  const Rows coarse = run(parameters("output_coarse", false), false, dt_coarse);
 
   const double e_adaptive = relative_l1(adaptive, uniform);
   const double e_coarse   = relative_l1(coarse, uniform);
@@ -123,10 +116,14 @@ main(int argc, char **argv)
                   << ", coarse " << e_coarse
                   << "; adaptive closer: " << (e_adaptive < e_coarse)
                   << std::endl;
-  dealii::deallog << "mean cells: uniform " << mean_cells(uniform)
-                  << ", adaptive " << mean_cells(adaptive) << ", coarse "
-                  << mean_cells(coarse) << "; adaptive / uniform "
-                  << mean_cells(adaptive) / mean_cells(uniform) << std::endl;
+  dealii::deallog << "mean cells: uniform "
+                  << GrainShearTests::mean_cells(uniform) << ", adaptive "
+                  << GrainShearTests::mean_cells(adaptive) << ", coarse "
+                  << GrainShearTests::mean_cells(coarse)
+                  << "; adaptive / uniform "
+                  << GrainShearTests::mean_cells(adaptive) /
+                       GrainShearTests::mean_cells(uniform)
+                  << std::endl;
   dealii::deallog << "energy balance / E0 (bound 1e-3): uniform "
                   << worst_balance(uniform) << ", adaptive "
                   << worst_balance(adaptive) << ", coarse "

@@ -48,6 +48,17 @@ namespace GrainShearTests
            std::to_string(history_interval_us) + "\nend\n";
   }
 
+  /// The mean over the history rows of the cells of all bodies (of an
+  /// adaptive run, whose cell count changes).
+  inline double
+  mean_cells(const std::vector<GrainShear::Output::HistoryRow> &rows)
+  {
+    double sum = 0;
+    for (const auto &r : rows)
+      sum += r.n_cells[0] + r.n_cells[1] + r.n_cells[2];
+    return sum / rows.size();
+  }
+
   /// A simulation set up (TimeLoop::setup()) from parameter text, with
   /// the parameters it refers to kept alive beside it; silent.
   struct Simulation

@@ -15,10 +15,9 @@ namespace GrainShear
                        const double               resolution)
     {
       AssertThrow(time.size() == value.size(),
-                  dealii::ExcMessage("at_time_resolution: " +
-                                     std::to_string(time.size()) +
-                                     " times but " +
-                                     std::to_string(value.size()) + " values."));
+                  dealii::ExcMessage(
+                    "at_time_resolution: " + std::to_string(time.size()) +
+                    " times but " + std::to_string(value.size()) + " values."));
       const std::size_t n = time.size();
       if (!(resolution > 0.) || n < 2)
         return value;
@@ -37,7 +36,8 @@ namespace GrainShear
           return cumulative[n - 1];
         const double s  = (t - time[k - 1]) / (time[k] - time[k - 1]);
         const double vt = value[k - 1] + s * (value[k] - value[k - 1]);
-        return cumulative[k - 1] + 0.5 * (t - time[k - 1]) * (value[k - 1] + vt);
+        return cumulative[k - 1] +
+               0.5 * (t - time[k - 1]) * (value[k - 1] + vt);
       };
 
       std::vector<double> averaged(n);
@@ -45,8 +45,8 @@ namespace GrainShear
         {
           const double a = std::max(time.front(), time[i] - 0.5 * resolution);
           const double b = std::min(time.back(), time[i] + 0.5 * resolution);
-          averaged[i]    = (b > a) ? (integral_to(b) - integral_to(a)) / (b - a) :
-                                     value[i];
+          averaged[i] =
+            (b > a) ? (integral_to(b) - integral_to(a)) / (b - a) : value[i];
         }
       return averaged;
     }
