@@ -33,6 +33,11 @@ Options:
   --adaptive L    refine the anvils adaptively by the plastic work rate,
                   up to L levels (Solver/Mesh refinement, doc/adaptivity.md;
                   default 0: the file's fixed mesh)
+  --surface-layer UM
+                  with --adaptive: the steel within UM um of the contact
+                  at L levels from the start (default 5: with it a small
+                  cell came within 1 % of uniformly refined anvils at
+                  20 ns resolution, doc/adaptivity.md; 0: none)
   --out DIR       output directory (default output/paper)
   --png FILE      figure (default OUT/STUDY.png)
   --replot        only read the histories already in OUT and plot
@@ -157,7 +162,7 @@ def executable():
     return os.path.join(build, "grainshear")
 
 
-def write_prm(directory, text, end_time, adaptive_levels=0):
+def write_prm(directory, text, end_time, adaptive_levels=0, surface_layer=0.):
     os.makedirs(directory, exist_ok=True)
     prm = os.path.join(directory, "run.prm")
     with open(os.path.join(SOURCE, "prm", "friction_cell.prm")) as f:
@@ -169,7 +174,8 @@ def write_prm(directory, text, end_time, adaptive_levels=0):
     if adaptive_levels > 0:
         extra += ("subsection Solver\n  subsection Mesh refinement\n"
                   "    set Adaptive = true\n"
-                  f"    set Maximum levels = {adaptive_levels}\n  end\nend\n")
+                  f"    set Maximum levels = {adaptive_levels}\n"
+                  f"    set Surface layer = {surface_layer}\n  end\nend\n")
     extra += ("subsection Output\n"
               f"  set Directory = {os.path.join(directory, 'output')}\n"
               "  set Progress interval = 0\n  set Print timings = false\n"
@@ -284,7 +290,8 @@ def main(argv):
         return 0 if args and args[0] in ("-h", "--help") else 2
     study = args[0]
     options = {"--end-time": "", "--np": "2", "--jobs": "1", "--seeds": "1",
-               "--adaptive": "0", "--out": "output/paper", "--png": ""}
+               "--adaptive": "0", "--surface-layer": "5",
+               "--out": "output/paper", "--png": ""}
     replot = "--replot" in args
     rest = [a for a in args[1:] if a != "--replot"]
     while rest:
@@ -305,7 +312,8 @@ def main(argv):
         for k in range(1, (seeds if seeded else 1) + 1):
             directory = os.path.join(out, slug(label), f"seed-{k}")
             prm = write_prm(directory, text + (seed_text(k) if seeded else ""),
-                            options["--end-time"], int(options["--adaptive"]))
+                            options["--end-time"], int(options["--adaptive"]),
+                            float(options["--surface-layer"]))
             jobs.append((directory, prm, int(options["--np"])))
             directories.append(directory)
         layout.append((label, directories))

@@ -381,6 +381,7 @@ namespace GrainShear
                        const CeramicParameters      &ceramic,
                        const std::optional<double> &expansion_from)
       : ceramic(ceramic)
+      , expansion_from(expansion_from)
       , crystal_stiffness(
           transversely_isotropic_stiffness(1e9 * ceramic.C11_GPa,
                                            1e9 * ceramic.C12_GPa,
@@ -397,7 +398,6 @@ namespace GrainShear
                         0.}
       , steel_kinematics(steel.kinematics == "full" ? Kinematics::full :
                                                       Kinematics::f_bar)
-      , expansion_from(expansion_from)
     {
       const double steel_alpha =
         expansion_from ? 1e-6 * steel.thermal_expansion : 0.;
