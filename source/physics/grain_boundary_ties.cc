@@ -333,6 +333,7 @@ namespace GrainShear
           {
             m.local[c]     = dofs.local_index(m.dof[c]);
             m.mass[c]      = mass.local_element(m.local[c]);
+            m.damping[c]   = 0;
             m.tie_force[c] = 0;
             AssertThrow(m.mass[c] > 0.,
                         ExcMessage("GrainBoundaryTies: a grain-boundary node "
@@ -546,6 +547,16 @@ namespace GrainShear
     }
 
     void
+    GrainBoundaryTies::set_damping(const VectorType &damping)
+    {
+      VectorType ghosted(damping);
+      ghosted.update_ghost_values();
+      for (auto &m : members)
+        for (unsigned int c = 0; c < 2; ++c)
+          m.damping[c] = ghosted.local_element(m.local[c]);
+    }
+
+    void
     GrainBoundaryTies::tie_velocities(VectorType  &v,
                                       VectorType  *u,
                                       const double dt,
@@ -576,13 +587,21 @@ namespace GrainShear
                 continue;
               for (unsigned int comp = 0; comp < 2; ++comp)
                 {
+                  // The group's update: mass-weighted, and with the
+                  // implicit damping of the second half kick at
+                  // after_correction (set_damping()).
+                  const auto weight = [&](const unsigned int k) {
+                    return members[k].mass[comp] +
+                           (stage == Stage::after_correction ?
+                              0.5 * dt * members[k].damping[comp] :
+                              0.);
+                  };
                   double p = 0, mass = 0;
                   for (unsigned int k = m; k < m1; ++k)
                     if (label[k] == label[m])
                       {
-                        p += members[k].mass[comp] *
-                             v.local_element(members[k].local[comp]);
-                        mass += members[k].mass[comp];
+                        p += weight(k) * v.local_element(members[k].local[comp]);
+                        mass += weight(k);
                       }
                   const double v_g = p / mass;
                   for (unsigned int k = m; k < m1; ++k)
@@ -594,7 +613,7 @@ namespace GrainShear
                         if (stage == Stage::after_correction)
                           {
                             members[k].tie_force[comp] =
-                              members[k].mass[comp] * dv / (0.5 * dt);
+                              weight(k) * dv / (0.5 * dt);
                             if (retied[c])
                               retie_dissipation +=
                                 0.5 * members[k].mass[comp] * dv * dv;

@@ -288,12 +288,15 @@ namespace GrainShear
 
       // Extrinsic grain boundaries: tied from the start, at this step.
       if (with_ties)
-        ties.reinit(dofs,
-                    run_parameters.cohesive,
-                    run_parameters.facet_strength,
-                    mass,
-                    stable_step.dt,
-                    grain_label);
+        {
+          ties.reinit(dofs,
+                      run_parameters.cohesive,
+                      run_parameters.facet_strength,
+                      mass,
+                      stable_step.dt,
+                      grain_label);
+          ties.set_damping(boundaries.damping);
+        }
       dofs.initialize_vector(u);
       dofs.initialize_vector(v);
       dofs.initialize_vector(f);

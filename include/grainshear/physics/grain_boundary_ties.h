@@ -123,6 +123,20 @@ namespace GrainShear
              const double                                       time_step,
              const std::vector<std::uint64_t> &grain_label = {});
 
+      /**
+       * The absorbing boundaries' lumped damping c_i (one value per DoF,
+       * AbsorbingBoundary::damping; owned values, ghosts are filled here).
+       * The step's second half kick is implicit in the damping,
+       * (m_i + ½ Δt c_i) v_i^{n+1} = m_i v_i^{n+½} + ½ Δt (f_i + c_i v∞), so a
+       * tied group's velocity after it is the mean weighted by m_i + ½ Δt c_i;
+       * the mass-weighted mean is that only where c_i / m_i is the same for
+       * all members, which is not so for a group on an absorbing boundary
+       * (its members' boundary lengths and areas differ). Without this call
+       * every c_i is 0.
+       */
+      void
+      set_damping(const VectorType &damping);
+
       /// Where in the step tie_velocities() is called.
       enum class Stage
       {
@@ -133,7 +147,8 @@ namespace GrainShear
 
       /**
        * Give every tied group its mass-weighted mean velocity (collective;
-       * updates v's ghosts). @p u: shifted by Δt (v_g − v_i) at
+       * updates v's ghosts); at Stage::after_correction the weights are
+       * m_i + ½ Δt c_i (set_damping()). @p u: shifted by Δt (v_g − v_i) at
        * Stage::after_prediction (may be null otherwise). @p dt the step.
        */
       void
@@ -240,7 +255,8 @@ namespace GrainShear
         types::global_dof_index dof[2]; ///< global (x, y), from collect()
         unsigned int            local[2];
         double                  mass[2];
-        double                  tie_force[2]; ///< last after_correction (N/m)
+        double damping[2];   ///< c_i of an absorbing boundary (kg/(m s)), or 0
+        double tie_force[2]; ///< last after_correction (N/m)
       };
 
       const DofTables                              *dof_tables = nullptr;
