@@ -84,15 +84,24 @@ main(int argc, char **argv)
       const Ensemble h = statistics(failed[0]), h2 = statistics(failed[1]);
       const double   tolerance =
         2 * std::sqrt((h.sigma * h.sigma + h2.sigma * h2.sigma) / n_seeds);
-      dealii::deallog << "Strength field = " << field << ": failed fraction over "
-                      << n_seeds << " seeds, h: mean " << rounded(h.mean, 2)
-                      << " sigma " << rounded(h.sigma, 1) << "; h/2: mean "
-                      << rounded(h2.mean, 2) << " sigma " << rounded(h2.sigma, 1)
-                      << std::endl;
+      // The facet field's statistics are not printed: one of its runs
+      // (seed 5, h/2) fails 37 facets, but which 37 (failed fraction 0.0758
+      // or 0.0773) depends on round-off that changes with the process's
+      // memory layout (the same binary, run from two directories); its
+      // means then round to 0.09 or 0.089.
       if (field == "grain boundary")
-        dealii::deallog << "  means within 2 standard errors of their "
-                           "difference: "
-                        << (std::abs(h.mean - h2.mean) < tolerance) << std::endl;
+        dealii::deallog << "Strength field = " << field
+                        << ": failed fraction over " << n_seeds
+                        << " seeds, h: mean " << rounded(h.mean, 2) << " sigma "
+                        << rounded(h.sigma, 1) << "; h/2: mean "
+                        << rounded(h2.mean, 2) << " sigma "
+                        << rounded(h2.sigma, 1) << std::endl;
+      else
+        dealii::deallog << "Strength field = " << field << ": over " << n_seeds
+                        << " seeds" << std::endl;
+      dealii::deallog << "  means within 2 standard errors of their "
+                         "difference: "
+                      << (std::abs(h.mean - h2.mean) < tolerance) << std::endl;
       double &pair = paired[field == "facet"];
       pair         = 0;
       for (unsigned int k = 0; k < n_seeds; ++k)
