@@ -14,8 +14,9 @@ namespace GrainShear
      * window shrinks to what there is at either end). A resolution of 0
      * returns the samples.
      *
-     * Why: the rear velocity of a rough-contact run carries ringing of a
-     * few ns from the waves between contact points, whose phase changes
+     * Why: the rear velocity of a rough-contact run carries ringing, of
+     * periods up to about 20 ns, from the waves between contact points, whose
+     * phase changes
      * with the mesh even between two uniformly fine meshes; a comparison
      * at the time resolution of the paper's histories (they span 1 µs)
      * sees the signal that converges (doc/adaptivity.md, "The 1 % target").
