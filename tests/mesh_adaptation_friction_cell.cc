@@ -177,9 +177,12 @@ main(int argc, char **argv)
   const Rows adaptive = loop.histories();
   const Rows coarse   = GrainShearTests::run_simulation(parameters(false));
 
-  // The uniform run: the coarse mesh with each anvil cell 16 cells.
-  const auto  &c0             = coarse.front().n_cells;
-  const double uniform_cells  = c0[1] + 16. * (c0[0] + c0[2]);
+  // The uniform run: the coarse mesh with each anvil cell refined
+  // Maximum levels times (4 children per level).
+  const auto  &c0 = coarse.front().n_cells;
+  const double children =
+    std::pow(4., adaptive_simulation.run.mesh_refinement.max_levels);
+  const double uniform_cells  = c0[1] + children * (c0[0] + c0[2]);
   const double cells_adaptive = GrainShearTests::mean_cells(adaptive);
   dealii::deallog << "cells: uniform " << uniform_cells << ", adaptive (mean) "
                   << cells_adaptive << ", coarse "

@@ -19,6 +19,8 @@
 // the remeshing energy column, stays below the bound of the runs without
 // adaptivity (1e-3 of E0, tests/plastic_plate_impact_energy.cc). The
 // output is the same on 1 and 2 ranks.
+#include <grainshear/output/history_comparison.h>
+
 #include "simulation.h"
 #include "tests.h"
 
@@ -68,15 +70,13 @@ namespace
   relative_l1(const Rows &a, const Rows &reference)
   {
     // Same output times (History interval) in all runs.
-    double            num = 0, den = 0;
-    const std::size_t n = std::min(a.size(), reference.size());
-    for (std::size_t i = 0; i < n; ++i)
-      {
-        num += std::abs(a[i].normal_velocity_rear -
-                        reference[i].normal_velocity_rear);
-        den += std::abs(reference[i].normal_velocity_rear);
-      }
-    return num / den;
+    const auto normal = [](const Rows &rows) {
+      std::vector<double> v;
+      for (const auto &r : rows)
+        v.push_back(r.normal_velocity_rear);
+      return v;
+    };
+    return Output::relative_l1_distance(normal(a), normal(reference));
   }
 
   double

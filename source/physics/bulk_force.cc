@@ -514,6 +514,9 @@ namespace GrainShear
                            ArrayView<double>(state_new.data() + s0,
                                              n_p * block.n_state),
                            out);
+              // BulkLaw::update() counts failed points only: the scalar
+              // kernel names its chunk's first cell (the batched kernel the
+              // failed lane's).
               if (n_failed > 0 && sums.n_failed == 0)
                 sums.failed_cell = cell_of_kernel[first];
               sums.n_failed += n_failed;
